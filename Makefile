@@ -131,9 +131,9 @@ $(B)/bench/clock.so: bench/clock.c | $(B)/.dir
 	@mkdir -p $(B)/bench
 	$(CC) $(ALL_CFLAGS) -fPIC -shared -o $@ $<
 
-$(B)/bench/bench_core: bench/bench_core.c $(CORE_OBJ) | $(B)/.dir
+$(B)/bench/bench_core: bench/bench_core.c bench/paper_rhs.c bench/paper_rhs.h $(CORE_OBJ) | $(B)/.dir
 	@mkdir -p $(B)/bench
-	$(CC) $(ALL_CFLAGS) -o $@ $< $(CORE_OBJ) $(ALL_LIBS)
+	$(CC) $(ALL_CFLAGS) -Ibench -o $@ bench/bench_core.c bench/paper_rhs.c $(CORE_OBJ) $(ALL_LIBS)
 
 install: vrsh
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man7 $(DESTDIR)$(SHAREDIR)/lua

@@ -1,8 +1,11 @@
 /* bench_core.c — C-level figures for bench/bench.lua: the cost of one
- * right-hand side on its own, and of its parts (the ten road evaluations and
- * the six tanh of the suspension friction), on states of a real trajectory
- * (class C road, 72 km/h).  Prints "key value" lines.  Links the core objects
- * like the C unit tests. */
+ * right-hand side of the paper's truck through the general vehicle engine
+ * (src/model.c) and through the hand-written 14-DOF code it replaced
+ * (bench/paper_rhs.c), side by side on the same states of a real trajectory
+ * (class C road, 72 km/h), and of their parts (the ten road evaluations and
+ * the six tanh of the suspension friction); both also inside the same
+ * fixed-step RK4 loop (real time factor, record off, no statistics).
+ * Prints "key value" lines.  Links the core objects like the C unit tests. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,13 +13,16 @@
 #include <time.h>
 #include "iso8608.h"
 #include "model.h"
+#include "paper_rhs.h"
 #include "road.h"
 #include "sim.h"
 #include "stability.h"
 #include "truck.h"
+#include "vehicle.h"
 
 #define NST 2000       /* states kept from the trajectory */
 #define REPS 7         /* repetitions; the median is printed */
+#define NS 28          /* the paper truck's state size */
 
 /* CPU time of this (single-threaded) process: time spent descheduled on a
  * busy machine does not count */
@@ -41,6 +47,58 @@ static double median(double *v, int n)
 
 static volatile double sink;   /* keeps the timed work from being optimised away */
 
+/* the same classic RK4 loop (road shared by the two midpoint stages) over
+ * `seconds` of travel for either engine; returns CPU seconds */
+static double rk4_general(const Model *m, double seconds)
+{
+    double y[NS] = { 0 }, k1[NS], k2[NS], k3[NS], k4[NS], yt[NS], dt = 1e-3;
+    ModelRoad ra, mid, rb, *a = &ra, *b = &rb;   /* swapped, not copied */
+    long n = (long)(seconds / dt);
+    double t0 = now();
+    model_road(m, 0.0, a);
+    for (long k = 0; k < n; k++) {
+        double t = (double)k * dt;
+        model_road(m, t + 0.5 * dt, &mid);
+        model_road(m, t + dt, b);
+        model_rhs_road(m, a, y, k1, NULL, NULL);
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + 0.5 * dt * k1[i];
+        model_rhs_road(m, &mid, yt, k2, NULL, NULL);
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + 0.5 * dt * k2[i];
+        model_rhs_road(m, &mid, yt, k3, NULL, NULL);
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + dt * k3[i];
+        model_rhs_road(m, b, yt, k4, NULL, NULL);
+        for (int i = 0; i < NS; i++) y[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        ModelRoad *s = a; a = b; b = s;
+    }
+    sink = y[3];
+    return now() - t0;
+}
+
+static double rk4_paper(const Paper *m, double seconds)
+{
+    double y[NS] = { 0 }, k1[NS], k2[NS], k3[NS], k4[NS], yt[NS], dt = 1e-3;
+    PaperRoadIn ra, mid, rb, *a = &ra, *b = &rb;   /* swapped, not copied */
+    long n = (long)(seconds / dt);
+    double t0 = now();
+    paper_road(m, 0.0, a);
+    for (long k = 0; k < n; k++) {
+        double t = (double)k * dt;
+        paper_road(m, t + 0.5 * dt, &mid);
+        paper_road(m, t + dt, b);
+        paper_rhs_road(m, a, y, k1, NULL, NULL);
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + 0.5 * dt * k1[i];
+        paper_rhs_road(m, &mid, yt, k2, NULL, NULL);
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + 0.5 * dt * k2[i];
+        paper_rhs_road(m, &mid, yt, k3, NULL, NULL);
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + dt * k3[i];
+        paper_rhs_road(m, b, yt, k4, NULL, NULL);
+        for (int i = 0; i < NS; i++) y[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        PaperRoadIn *s = a; a = b; b = s;
+    }
+    sink = y[3];
+    return now() - t0;
+}
+
 int main(void)
 {
     char err[256];
@@ -51,14 +109,20 @@ int main(void)
     if (!r) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
     Truck t;
     truck_default(&t);
-    Model m;
+    VehDesc *desc = malloc(sizeof *desc);
+    truck_describe(&t, desc);
+    Vehicle *veh = vehicle_new(desc, err, sizeof err);
+    free(desc);
+    if (!veh) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
     double v = 20.0;
-    if (model_init(&m, &t, r, v, err, sizeof err) != 0) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
+    Model m;
+    model_init(&m, veh, r, v);
+    Paper old;
+    if (paper_init(&old, &t, r, v, err, sizeof err) != 0) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
 
     /* a trajectory by classic RK4 at 1 ms over 1000 m; keep NST states */
-    static double ys[NST][MODEL_NSTATE], ts[NST];
-    double y[MODEL_NSTATE] = { 0 }, k1[MODEL_NSTATE], k2[MODEL_NSTATE], k3[MODEL_NSTATE],
-           k4[MODEL_NSTATE], yt[MODEL_NSTATE];
+    static double ys[NST][NS], ts[NST];
+    double y[NS] = { 0 }, k1[NS], k2[NS], k3[NS], k4[NS], yt[NS];
     double dt = 1e-3;
     long nsteps = (long)(1000.0 / v / dt), every = nsteps / NST;
     int kept = 0;
@@ -66,20 +130,29 @@ int main(void)
         double tt = (double)k * dt;
         if (k % every == 0 && kept < NST) { memcpy(ys[kept], y, sizeof y); ts[kept++] = tt; }
         model_rhs(&m, tt, y, k1, NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) yt[i] = y[i] + 0.5 * dt * k1[i];
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + 0.5 * dt * k1[i];
         model_rhs(&m, tt + 0.5 * dt, yt, k2, NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) yt[i] = y[i] + 0.5 * dt * k2[i];
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + 0.5 * dt * k2[i];
         model_rhs(&m, tt + 0.5 * dt, yt, k3, NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) yt[i] = y[i] + dt * k3[i];
+        for (int i = 0; i < NS; i++) yt[i] = y[i] + dt * k3[i];
         model_rhs(&m, tt + dt, yt, k4, NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) y[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        for (int i = 0; i < NS; i++) y[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
 
-    double rhs[REPS], rhsf[REPS], road[REPS], th[REPS];
+    /* the two engines agree on these states (to rounding) */
+    double worst = 0.0;
+    for (int i = 0; i < kept; i++) {
+        double a[NS], b[NS];
+        model_rhs(&m, ts[i], ys[i], a, NULL, NULL);
+        paper_rhs(&old, ts[i], ys[i], b, NULL, NULL);
+        for (int j = NS / 2; j < NS; j++) worst = fmax(worst, fabs(a[j] - b[j]) / (1e-3 + fabs(b[j])));
+    }
+
+    double rhs[REPS], rhsf[REPS], prhs[REPS], prhsf[REPS], road[REPS], th[REPS], rk[REPS], prk[REPS];
     int passes = 50;
-    double calls = (double)passes * kept;
+    double calls = (double)passes * kept, sim_s = 30.0;
     for (int rep = 0; rep < REPS; rep++) {
-        double dy[MODEL_NSTATE], FT[MODEL_NWHEEL], D[MODEL_NSUSP], acc = 0.0;
+        double dy[NS], FT[16], D[16], acc = 0.0;
         double t0 = now();
         for (int p = 0; p < passes; p++)
             for (int i = 0; i < kept; i++) { model_rhs(&m, ts[i], ys[i], dy, NULL, NULL); acc += dy[20]; }
@@ -88,6 +161,14 @@ int main(void)
         for (int p = 0; p < passes; p++)
             for (int i = 0; i < kept; i++) { model_rhs(&m, ts[i], ys[i], dy, FT, D); acc += FT[3]; }
         rhsf[rep] = (now() - t0) / calls * 1e9;
+        t0 = now();
+        for (int p = 0; p < passes; p++)
+            for (int i = 0; i < kept; i++) { paper_rhs(&old, ts[i], ys[i], dy, NULL, NULL); acc += dy[20]; }
+        prhs[rep] = (now() - t0) / calls * 1e9;
+        t0 = now();
+        for (int p = 0; p < passes; p++)
+            for (int i = 0; i < kept; i++) { paper_rhs(&old, ts[i], ys[i], dy, FT, D); acc += FT[3]; }
+        prhsf[rep] = (now() - t0) / calls * 1e9;
         /* the road input of one evaluation: 5 axles x 2 tracks */
         t0 = now();
         for (int p = 0; p < passes; p++)
@@ -95,7 +176,7 @@ int main(void)
                 for (int a = 0; a < 5; a++)
                     for (int s = 0; s < 2; s++) {
                         double h, dh;
-                        road_eval(r, s, v * ts[i] - m.d[a], &h, &dh);
+                        road_eval(r, s, v * ts[i] - old.d[a], &h, &dh);
                         acc += h + dh;
                     }
         road[rep] = (now() - t0) / calls * 1e9;
@@ -103,11 +184,14 @@ int main(void)
         t0 = now();
         for (int p = 0; p < passes; p++)
             for (int i = 0; i < kept; i++) {
-                const double *w = ys[i] + MODEL_NDOF;
-                for (int k = 0; k < 6; k++) acc += tanh((w[6 + k] - w[k % 3]) * m.inv_vmu);
+                const double *w = ys[i] + NS / 2;
+                for (int k = 0; k < 6; k++) acc += tanh((w[6 + k] - w[k % 3]) * old.inv_vmu);
             }
         th[rep] = (now() - t0) / calls * 1e9;
         sink = acc;
+        /* both engines in the same RK4 loop, alternating */
+        rk[rep] = sim_s / rk4_general(&m, sim_s);
+        prk[rep] = sim_s / rk4_paper(&old, sim_s);
     }
     /* the same positions on a 100 km road: evaluation is a direct index */
     spec.length = 100000;
@@ -121,39 +205,54 @@ int main(void)
                 for (int a = 0; a < 5; a++)
                     for (int s = 0; s < 2; s++) {
                         double h, dh;
-                        road_eval(rl, s, v * ts[i] - m.d[a], &h, &dh);
+                        road_eval(rl, s, v * ts[i] - old.d[a], &h, &dh);
                         acc += h + dh;
                     }
         roadl[rep] = (now() - t0) / calls * 1e9;
         sink = acc;
     }
     road_free(rl);
-    /* fixed costs of every run: the RK4 stability check, and a whole sim_run
-     * of 0.1 s on the road (model set-up, statistics with their histogram) */
-    double stab[REPS], run[REPS];
+    /* fixed costs of every run: building the vehicle (statics), the RK4
+     * stability check of a new vehicle, and a whole sim_run of 0.1 s on the
+     * road (set-up, statistics with their histogram; the limit is cached) */
+    double build[REPS], stab[REPS], run[REPS];
     for (int rep = 0; rep < REPS; rep++) {
-        Stability sb;
+        VehDesc *d = malloc(sizeof *d);
+        truck_describe(&t, d);
         double t0 = now();
-        for (int k = 0; k < 20; k++) stability_rk4(&m, &sb, err, sizeof err);
+        Vehicle *vs[20];
+        for (int k = 0; k < 20; k++) vs[k] = vehicle_new(d, err, sizeof err);
+        build[rep] = (now() - t0) / 20 * 1e6;
+        t0 = now();
+        for (int k = 0; k < 20; k++) { Stability sb; stability_rk4(vs[k], &sb, err, sizeof err); }
         stab[rep] = (now() - t0) / 20 * 1e6;
+        for (int k = 0; k < 20; k++) vehicle_unref(vs[k]);
+        free(d);
         SimOptions o;
         sim_options_default(&o);
         o.speed = v; o.warmup = 0.0; o.duration = 0.1; o.record = 0;
         t0 = now();
         for (int k = 0; k < 20; k++) {
             SimResult res;
-            sim_run(&t, r, &o, &res, err, sizeof err);
+            sim_run(veh, r, &o, &res, err, sizeof err);
             sim_result_free(&res);
         }
         run[rep] = (now() - t0) / 20 * 1e6;
     }
+    printf("engines_max_rel_diff %.3g\n", worst);
+    printf("build_us %.1f\n", median(build, REPS));
     printf("stability_us %.1f\n", median(stab, REPS));
     printf("run_0.1s_us %.1f\n", median(run, REPS));
     printf("rhs_ns %.1f\n", median(rhs, REPS));
     printf("rhs_out_ns %.1f\n", median(rhsf, REPS));
+    printf("paper_rhs_ns %.1f\n", median(prhs, REPS));
+    printf("paper_rhs_out_ns %.1f\n", median(prhsf, REPS));
+    printf("rk4_x_realtime %.0f\n", median(rk, REPS));
+    printf("paper_rk4_x_realtime %.0f\n", median(prk, REPS));
     printf("road10_ns %.1f\n", median(road, REPS));
     printf("tanh6_ns %.1f\n", median(th, REPS));
     printf("road10_long_ns %.1f\n", median(roadl, REPS));
     road_free(r);
+    vehicle_unref(veh);
     return 0;
 }

@@ -11,6 +11,7 @@
 #include "batch.h"
 #include "interrupt.h"
 #include "sim.h"
+#include "vehicle.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,7 +19,8 @@
 #include <time.h>
 
 typedef struct Job {
-    Truck truck;          /* private copy: the Lua truck may change meanwhile */
+    const Vehicle *veh;   /* kept alive by the result's copy of the truck: a change
+                           * to the Lua truck meanwhile compiles a new vehicle */
     const Road *road;     /* kept alive by the refs table of the call */
     SimOptions opts;
     SimResult *res;       /* inside a result userdata (l_sim.c) */
@@ -55,7 +57,7 @@ static double job_cost(const Job *j)
 static int job_run(void *ctx, size_t i)
 {
     Job *j = &((JobArray *)ctx)->jobs[i];
-    j->status = sim_run(&j->truck, j->road, &j->opts, j->res, j->err, sizeof j->err);
+    j->status = sim_run(j->veh, j->road, &j->opts, j->res, j->err, sizeof j->err);
     return j->status;
 }
 
@@ -212,7 +214,6 @@ static int batch_l_run(lua_State *L)
         if (!luaL_testudata(L, -1, "vrsh.truck"))
             return luaL_error(L, "simulate_batch: job %I: 'truck' must be a truck (got %s)",
                               (lua_Integer)i + 1, luaL_typename(L, -1));
-        j->truck = *vrsh_checktruck(L, -1);
         vrsh_optfield(L, jidx, "road");
         if (lua_isnil(L, -1)) j->road = NULL;        /* flat: duration or distance needed */
         else {
@@ -228,6 +229,7 @@ static int batch_l_run(lua_State *L)
         job_options(L, jidx, i + 1, &j->opts);
         /* stack: ..., job, truck, road */
         j->res = vrsh_sim_newresult(L, jidx + 1, jidx + 2);
+        j->veh = vrsh_checkvehicle(L, jidx + 1);   /* the vehicle the result's truck copy holds */
         lua_rawseti(L, 5, (lua_Integer)i + 1);
         lua_settop(L, 5);
     }

@@ -6,7 +6,8 @@
 #include "vrsh.h"
 #include "interrupt.h"
 #include "sim.h"
-#include "truck.h"
+#include "vehicle.h"
+#include "names.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -105,7 +106,7 @@ static LResult *checkresult(lua_State *L, int idx)
 void vrsh_sim_account(lua_State *L, const SimResult *res)
 {
     /* LUA_GCSTEP with n: the collector works as if n KiB had been allocated */
-    size_t kib = res->rec.nchunks * (size_t)SIM_CHUNK * SIM_NCOL * sizeof(double) / 1024;
+    size_t kib = res->rec.nchunks * (size_t)SIM_CHUNK * (size_t)res->rec.ncol * sizeof(double) / 1024;
     if (kib > 0) lua_gc(L, LUA_GCSTEP, kib > 1048576 ? 1048576 : (int)kib);
 }
 
@@ -113,12 +114,12 @@ SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx)
 {
     truck_idx = lua_absindex(L, truck_idx);
     road_idx = lua_absindex(L, road_idx);
-    const Truck *t = vrsh_checktruck(L, truck_idx);
+    vrsh_checkvehicle(L, truck_idx);
     LResult *u = lua_newuserdatauv(L, sizeof *u, 1);
     memset(u, 0, sizeof *u);
     luaL_setmetatable(L, RESULT_MT);
     lua_createtable(L, 0, 8);                     /* stack: result, uservalue */
-    vrsh_pushtruck(L, t);
+    vrsh_pushtruck(L, truck_idx);                 /* a copy that shares (and keeps) the vehicle */
     lua_setfield(L, -2, "truck");
     lua_pushvalue(L, road_idx);
     lua_setfield(L, -2, "road");
@@ -129,7 +130,7 @@ SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx)
 /* simulate(t, r, opts) -> result */
 static int l_simulate(lua_State *L)
 {
-    const Truck *t = vrsh_checktruck(L, 1);
+    vrsh_checkvehicle(L, 1);
     if (!lua_isnil(L, 2)) vrsh_checkroad(L, 2);
     if (lua_type(L, 3) != LUA_TTABLE)
         return luaL_error(L, "simulate: argument 3 must be the options table {speed = km/h, ...} (got %s)",
@@ -140,8 +141,9 @@ static int l_simulate(lua_State *L)
      * __index), which could have freed the road by hand meanwhile */
     const Road *r = lua_isnil(L, 2) ? NULL : vrsh_checkroad(L, 2);
     SimResult *res = vrsh_sim_newresult(L, 1, 2);   /* stack: t, r, opts, result */
+    const Vehicle *v = vrsh_checkvehicle(L, 1);
     char err[300];
-    int st = sim_run(t, r, &o, res, err, sizeof err);
+    int st = sim_run(v, r, &o, res, err, sizeof err);
     if (st == SIM_EINTR) return luaL_error(L, "interrupted");
     if (st != SIM_OK) return luaL_error(L, "simulate: %s", err);
     vrsh_sim_account(L, res);
@@ -171,12 +173,13 @@ static void push_force_stats(lua_State *L, const ForceStats *s)
 
 static void push_wheels(lua_State *L, const SimResult *res)
 {
-    lua_createtable(L, MODEL_NWHEEL, 0);
-    for (int w = 0; w < MODEL_NWHEEL; w++) {
+    const Vehicle *v = res->veh;
+    lua_createtable(L, res->nwheel, 0);
+    for (int w = 0; w < res->nwheel; w++) {
         lua_createtable(L, 0, 12);
-        lua_pushstring(L, model_wheel_names[w]); lua_setfield(L, -2, "name");
-        lua_pushinteger(L, w / 2 + 1); lua_setfield(L, -2, "axle");
-        lua_pushstring(L, w % 2 ? "R" : "L"); lua_setfield(L, -2, "side");
+        lua_pushstring(L, v->desc.tyre[w].name); lua_setfield(L, -2, "name");
+        lua_pushinteger(L, v->taxle[w] + 1); lua_setfield(L, -2, "axle");
+        lua_pushstring(L, v->ttrack[w] ? "R" : "L"); lua_setfield(L, -2, "side");
         push_force_stats(L, &res->wheel[w]);
         lua_rawseti(L, -2, w + 1);
     }
@@ -184,25 +187,35 @@ static void push_wheels(lua_State *L, const SimResult *res)
 
 static void push_axles(lua_State *L, const SimResult *res)
 {
-    lua_createtable(L, 5, 0);
-    for (int a = 0; a < 5; a++) {
+    lua_createtable(L, res->naxle, 0);
+    for (int a = 0; a < res->naxle; a++) {
         lua_createtable(L, 0, 11);
-        char name[4] = { (char)('1' + a), 0 };
-        lua_pushstring(L, name); lua_setfield(L, -2, "name");
+        lua_pushfstring(L, "%d", a + 1); lua_setfield(L, -2, "name");
         lua_pushinteger(L, a + 1); lua_setfield(L, -2, "axle");
         push_force_stats(L, &res->axle[a]);
         lua_rawseti(L, -2, a + 1);
     }
 }
 
+/* suspension entries: name, side by the sign of y, group (a mirror pair of
+ * links is one group, numbered in link order) */
 static void push_suspension(lua_State *L, const SimResult *res)
 {
-    lua_createtable(L, MODEL_NSUSP, 0);
-    for (int k = 0; k < MODEL_NSUSP; k++) {
-        lua_createtable(L, 0, 6);
-        lua_pushstring(L, model_susp_names[k]); lua_setfield(L, -2, "name");
-        lua_pushinteger(L, k / 2 + 1); lua_setfield(L, -2, "group");
-        lua_pushstring(L, k % 2 ? "R" : "L"); lua_setfield(L, -2, "side");
+    const Vehicle *v = res->veh;
+    int second[VEH_MAXLINK] = { 0 };
+    for (int u = 0; u < v->nlunit; u++)
+        if (v->lpair[u]) second[v->lunit[u] + 1] = 1;
+    lua_createtable(L, res->nsusp, 0);
+    int group = 0;
+    for (int k = 0; k < res->nsusp; k++) {
+        int e = v->susp_link[k];
+        const VehLink *l = &v->desc.link[e];
+        if (!(second[e] && k > 0 && v->susp_link[k - 1] == e - 1)) group++;
+        lua_createtable(L, 0, 7);
+        lua_pushstring(L, l->name); lua_setfield(L, -2, "name");
+        lua_pushinteger(L, group); lua_setfield(L, -2, "group");
+        lua_pushstring(L, l->y > 0 ? "L" : l->y < 0 ? "R" : "C"); lua_setfield(L, -2, "side");
+        lua_pushinteger(L, e + 1); lua_setfield(L, -2, "link");
         setnum(L, "fd", res->susp[k].fd);
         setnum(L, "bumpstop", res->susp[k].bumpstop);
         setnum(L, "max_compression", res->susp[k].max_compression);
@@ -297,7 +310,7 @@ static int r_tostring(lua_State *L)
                  sim_method_names[res->method], res->rtol);
     luaL_addstring(&b, line);
     luaL_addstring(&b, "axle   Fs/kN    DLC   kdmin   kdmax      nu  liftoff");
-    for (int a = 0; a < 5; a++) {
+    for (int a = 0; a < res->naxle; a++) {
         const ForceStats *s = &res->axle[a];
         snprintf(line, sizeof line, "\n%4d %7.2f %6.4f %7.4f %7.4f %7.4f %8.4f", a + 1, s->Fs / 1000,
                  s->dlc, s->kdmin, s->kdmax, s->nu, s->liftoff);
@@ -319,10 +332,13 @@ static const SimResult *checkrecord(lua_State *L, const char *fn)
 
 static int r_columns(lua_State *L)
 {
-    checkresult(L, 1);
-    lua_createtable(L, SIM_NCOL, 0);
-    for (int c = 0; c < SIM_NCOL; c++) {
-        lua_pushstring(L, sim_columns[c]);
+    const Vehicle *v = checkresult(L, 1)->res.veh;
+    if (!v) { lua_newtable(L); return 1; }
+    int nc = vehicle_ncol(v);
+    char buf[2 * VEH_NAMELEN];
+    lua_createtable(L, nc, 0);
+    for (int c = 0; c < nc; c++) {
+        lua_pushstring(L, vehicle_column(v, c, buf, sizeof buf));
         lua_rawseti(L, -2, c + 1);
     }
     return 1;
@@ -333,10 +349,14 @@ static int r_series(lua_State *L)
 {
     const SimResult *res = checkrecord(L, "result:series");
     const char *name = luaL_checkstring(L, 2);
-    int c = sim_column_index(name);
+    const Vehicle *v = res->veh;
+    int c = vehicle_column_index(v, name);
     if (c < 0) {
-        char near[120];
-        if (names_closest(name, sim_columns, sizeof sim_columns[0], SIM_NCOL, 3, near, sizeof near))
+        char near[120], names[VEH_MAXTYRE + VEH_MAXLINK + VEH_MAXDOF + 1][2 * VEH_NAMELEN];
+        const char *ptr[VEH_MAXTYRE + VEH_MAXLINK + VEH_MAXDOF + 1];
+        int nc = vehicle_ncol(v);
+        for (int i = 0; i < nc; i++) ptr[i] = vehicle_column(v, i, names[i], sizeof names[i]);
+        if (names_closest(name, ptr, sizeof ptr[0], nc, 3, near, sizeof near))
             return luaL_error(L, "result:series: unknown column '%s' (did you mean %s?)", name, near);
         return luaL_error(L, "result:series: unknown column '%s' (see res:columns())", name);
     }
@@ -369,7 +389,9 @@ static int r_csv(lua_State *L)
         close(fd); unlink(tmp);
         return luaL_error(L, "result:csv: cannot write '%s': %s", path, strerror(e));
     }
-    for (int c = 0; c < SIM_NCOL; c++) fprintf(f, "%s%s", c ? "," : "", sim_columns[c]);
+    const int ncol = res->rec.ncol;
+    char cname[2 * VEH_NAMELEN];
+    for (int c = 0; c < ncol; c++) fprintf(f, "%s%s", c ? "," : "", vehicle_column(res->veh, c, cname, sizeof cname));
     fputc('\n', f);
     for (size_t i = 0; i < res->rec.n; i++) {
         /* an hour's record takes ~17 s to write: Ctrl-C must reach it */
@@ -378,8 +400,8 @@ static int r_csv(lua_State *L)
             unlink(tmp);
             return luaL_error(L, "interrupted");
         }
-        for (int c = 0; c < SIM_NCOL; c++)
-            fprintf(f, c + 1 < SIM_NCOL ? "%.15g," : "%.15g\n", sim_record_get(&res->rec, i, c));
+        for (int c = 0; c < ncol; c++)
+            fprintf(f, c + 1 < ncol ? "%.15g," : "%.15g\n", sim_record_get(&res->rec, i, c));
     }
     int bad = ferror(f);
     int e = errno;

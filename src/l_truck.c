@@ -1,46 +1,437 @@
 /* l_truck.c — the Lua binding of trucks: global `truck` (truck.new,
- * truck.parameters) and the `vrsh.truck` userdata (parameters as fields,
- * methods params/scale/static/distances/copy).  Thin: the checks and the
- * physics are in truck.c.  A truck is plain data inside its userdata. */
+ * truck.build, truck.parameters) and the `vrsh.truck` userdata.  A truck is
+ * one of three kinds, all with a compiled Vehicle (vehicle.c) that simulate
+ * runs: the paper's truck (its C parameter table, truck.c), a library
+ * vehicle (named parameters and a description in lua/vehicles/NAME.lua,
+ * evaluated by lua/vehicles.lua), or a vehicle built from a description.
+ * Changing a parameter compiles a new Vehicle and swaps it in, so copies,
+ * results and batch jobs that share the old one never see a change.
+ * Thin: the checks and the physics are in vehicle.c, statics.c, truck.c. */
 #include "vrsh.h"
 #include "truck.h"
+#include "vehicle.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define TRUCK_MT "vrsh.truck"
 
-static Truck *checktruck(lua_State *L, int idx)
+enum { KIND_PAPER, KIND_LIBRARY, KIND_BUILT };
+
+typedef struct LTruck {
+    Vehicle *veh;       /* never NULL once pushed */
+    int kind;
+    Truck p;            /* KIND_PAPER: the parameters */
+} LTruck;
+/* user value 1 of a library truck: { lib = name, values = {NAME = v} } */
+
+static LTruck *checktruck(lua_State *L, int idx)
 {
     return luaL_checkudata(L, idx, TRUCK_MT);
 }
 
-const Truck *vrsh_checktruck(lua_State *L, int idx)
+const Vehicle *vrsh_checkvehicle(lua_State *L, int idx)
 {
-    return checktruck(L, idx);
+    return checktruck(L, idx)->veh;
 }
 
-static Truck *newtruck(lua_State *L)
+Vehicle *vrsh_checkvehicle_ref(lua_State *L, int idx)
 {
-    Truck *t = lua_newuserdatauv(L, sizeof *t, 0);
-    truck_default(t);
+    return vehicle_ref(checktruck(L, idx)->veh);
+}
+
+static LTruck *newtruck(lua_State *L, int kind)
+{
+    LTruck *t = lua_newuserdatauv(L, sizeof *t, 1);
+    memset(t, 0, sizeof *t);
+    t->kind = kind;
+    truck_default(&t->p);
     luaL_setmetatable(L, TRUCK_MT);
     return t;
 }
 
-void vrsh_pushtruck(lua_State *L, const Truck *t)
+/* compile d into t (replacing its vehicle); raises "<fn>: <message>" */
+static void compile(lua_State *L, LTruck *t, const VehDesc *d, const char *fn)
 {
-    *newtruck(L) = *t;
+    char err[300];
+    Vehicle *v = vehicle_new(d, err, sizeof err);
+    if (!v) luaL_error(L, "%s: %s", fn, err);
+    vehicle_unref(t->veh);
+    t->veh = v;
 }
 
-static const char *const methods[] = { "params", "scale", "static", "distances", "copy", NULL };
+/* a VehDesc as scratch: a userdata the collector frees, even on error */
+static VehDesc *scratch_desc(lua_State *L)
+{
+    VehDesc *d = lua_newuserdatauv(L, sizeof *d, 0);
+    vehdesc_init(d);
+    return d;
+}
+
+static void compile_paper(lua_State *L, LTruck *t, const char *fn)
+{
+    VehDesc *d = scratch_desc(L);
+    truck_describe(&t->p, d);
+    compile(L, t, d, fn);
+    lua_pop(L, 1);
+}
+
+static const char *const methods[] = { "params", "scale", "static", "distances", "copy", "describe", NULL };
+
+/* ---- the description as a Lua table ------------------------------------ */
+
+static const char *const top_fields[] = { "name", "g", "vmu", "bodies", "links", "tyres", NULL };
+static const char *const body_fields[] = { "name", "mass", "Iy", "Ix", "x", NULL };
+static const char *const link_fields[] = { "name", "upper", "lower", "x", "y", "k", "c", "mu", "friction",
+                                           "vmu", "kbs", "fd", NULL };
+static const char *const tyre_fields[] = { "name", "body", "x", "y", "k", "c", "footprint", "track", "axle", NULL };
+
+/* every key of the table at idx is in names; w says where ("bodies[2]") */
+static void checkfields(lua_State *L, int idx, const char *fn, const char *w, const char *const names[])
+{
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        lua_pop(L, 1);
+        if (lua_type(L, -1) != LUA_TSTRING)
+            luaL_error(L, "%s: %s: field names must be strings (got %s)", fn, w, luaL_typename(L, -1));
+        const char *k = lua_tostring(L, -1);
+        int ok = 0;
+        for (int i = 0; names[i] && !ok; i++) ok = strcmp(names[i], k) == 0;
+        if (!ok) {
+            const char *near = vrsh_closest(k, names);
+            luaL_Buffer b;
+            luaL_buffinit(L, &b);
+            for (int i = 0; names[i]; i++) { luaL_addstring(&b, i ? " " : ""); luaL_addstring(&b, names[i]); }
+            luaL_pushresult(&b);
+            if (near) luaL_error(L, "%s: %s: unknown field '%s' (did you mean '%s'?)", fn, w, k, near);
+            luaL_error(L, "%s: %s: unknown field '%s' (fields: %s)", fn, w, k, lua_tostring(L, -1));
+        }
+    }
+}
+
+/* field k of the table at idx as a number; NaN when absent */
+static double numfield(lua_State *L, int idx, const char *k, const char *fn, const char *w)
+{
+    lua_pushstring(L, k);
+    int t = lua_rawget(L, idx);
+    double v = NAN;
+    if (t == LUA_TNUMBER) v = lua_tonumber(L, -1);
+    else if (t != LUA_TNIL)
+        luaL_error(L, "%s: %s: %s must be a number (got %s)", fn, w, k, luaL_typename(L, -1));
+    lua_pop(L, 1);
+    return v;
+}
+
+static void strfield(lua_State *L, int idx, const char *k, char *dst, size_t len, const char *fn, const char *w)
+{
+    lua_pushstring(L, k);
+    int t = lua_rawget(L, idx);
+    if (t == LUA_TSTRING) {
+        size_t n;
+        const char *s = lua_tolstring(L, -1, &n);
+        if (n >= len || strlen(s) != n)
+            luaL_error(L, "%s: %s: %s must be a name of at most %d characters", fn, w, k, (int)len - 1);
+        memcpy(dst, s, n + 1);
+    } else if (t != LUA_TNIL) {
+        luaL_error(L, "%s: %s: %s must be a string (got %s)", fn, w, k, luaL_typename(L, -1));
+    }
+    lua_pop(L, 1);
+}
+
+/* the array field k of the table at idx, pushed (nil when absent); its length */
+static int arrayfield(lua_State *L, int idx, const char *k, int max, const char *fn)
+{
+    lua_pushstring(L, k);
+    int t = lua_rawget(L, idx);
+    if (t == LUA_TNIL) return 0;
+    if (t != LUA_TTABLE) luaL_error(L, "%s: %s must be a list of tables (got %s)", fn, k, luaL_typename(L, -1));
+    lua_Integer n = (lua_Integer)lua_rawlen(L, -1), count = 0;
+    lua_pushnil(L);
+    while (lua_next(L, -2)) {
+        lua_pop(L, 1);
+        if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 1 || lua_tointeger(L, -1) > n)
+            luaL_error(L, "%s: %s must be a list (1, 2, ...) of tables; it has a key %s", fn, k,
+                       lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : luaL_typename(L, -1));
+        count++;
+    }
+    if (count != n) luaL_error(L, "%s: %s must be a list without holes", fn, k);
+    if (n > max) luaL_error(L, "%s: %s: at most %d (got %I)", fn, k, max, n);
+    return (int)n;
+}
+
+/* element i of the array on the top, pushed and checked to be a table; w gets its place */
+static int element(lua_State *L, const char *kind, int i, const char *fn, char *w, size_t wlen)
+{
+    lua_rawgeti(L, -1, i + 1);
+    snprintf(w, wlen, "%s[%d]", kind, i + 1);
+    if (!lua_istable(L, -1)) luaL_error(L, "%s: %s must be a table (got %s)", fn, w, luaL_typename(L, -1));
+    lua_pushliteral(L, "name");
+    if (lua_rawget(L, -2) == LUA_TSTRING) {
+        size_t n = strlen(w);
+        snprintf(w + n, wlen - n, " ('%s')", lua_tostring(L, -1));
+    }
+    lua_pop(L, 1);
+    return lua_gettop(L);
+}
+
+/* read the description table at idx into d (types and field names; the
+ * rules are vehicle_new's) */
+static void read_desc(lua_State *L, int idx, VehDesc *d, const char *fn)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx)) luaL_error(L, "%s: the description must be a table (got %s)", fn, luaL_typename(L, idx));
+    checkfields(L, idx, fn, "description", top_fields);
+    vehdesc_init(d);
+    strfield(L, idx, "name", d->name, sizeof d->name, fn, "description");
+    double g = numfield(L, idx, "g", fn, "description"), vmu = numfield(L, idx, "vmu", fn, "description");
+    if (!isnan(g)) d->g = g;
+    if (!isnan(vmu)) d->vmu = vmu;
+    char w[80];
+    d->nbody = arrayfield(L, idx, "bodies", VEH_MAXBODY, fn);
+    for (int i = 0; i < d->nbody; i++) {
+        int e = element(L, "bodies", i, fn, w, sizeof w);
+        checkfields(L, e, fn, w, body_fields);
+        VehBody *b = &d->body[i];
+        strfield(L, e, "name", b->name, sizeof b->name, fn, w);
+        b->mass = numfield(L, e, "mass", fn, w);
+        b->Iy = numfield(L, e, "Iy", fn, w);
+        b->Ix = numfield(L, e, "Ix", fn, w);
+        b->x = numfield(L, e, "x", fn, w);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    d->nlink = arrayfield(L, idx, "links", VEH_MAXLINK, fn);
+    for (int i = 0; i < d->nlink; i++) {
+        int e = element(L, "links", i, fn, w, sizeof w);
+        checkfields(L, e, fn, w, link_fields);
+        VehLink *l = &d->link[i];
+        vehdesc_link_default(l);
+        strfield(L, e, "name", l->name, sizeof l->name, fn, w);
+        strfield(L, e, "upper", l->upper, sizeof l->upper, fn, w);
+        strfield(L, e, "lower", l->lower, sizeof l->lower, fn, w);
+        l->x = numfield(L, e, "x", fn, w);
+        l->y = numfield(L, e, "y", fn, w);
+        l->k = numfield(L, e, "k", fn, w);
+        l->c = numfield(L, e, "c", fn, w);
+        l->mu = numfield(L, e, "mu", fn, w);
+        l->friction = numfield(L, e, "friction", fn, w);
+        l->vmu = numfield(L, e, "vmu", fn, w);
+        l->kbs = numfield(L, e, "kbs", fn, w);
+        l->fd = numfield(L, e, "fd", fn, w);
+        if (isnan(l->k)) l->k = 0.0;
+        if (isnan(l->c)) l->c = 0.0;
+        if (isnan(l->kbs)) l->kbs = 0.0;
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    d->ntyre = arrayfield(L, idx, "tyres", VEH_MAXTYRE, fn);
+    for (int i = 0; i < d->ntyre; i++) {
+        int e = element(L, "tyres", i, fn, w, sizeof w);
+        checkfields(L, e, fn, w, tyre_fields);
+        VehTyre *t = &d->tyre[i];
+        vehdesc_tyre_default(t);
+        strfield(L, e, "name", t->name, sizeof t->name, fn, w);
+        strfield(L, e, "body", t->body, sizeof t->body, fn, w);
+        t->x = numfield(L, e, "x", fn, w);
+        t->y = numfield(L, e, "y", fn, w);
+        t->k = numfield(L, e, "k", fn, w);
+        t->c = numfield(L, e, "c", fn, w);
+        t->footprint = numfield(L, e, "footprint", fn, w);
+        if (isnan(t->c)) t->c = 0.0;
+        if (isnan(t->footprint)) t->footprint = 0.0;
+        lua_pushliteral(L, "track");
+        int ty = lua_rawget(L, e);
+        if (ty != LUA_TNIL) {
+            const char *s = ty == LUA_TSTRING ? lua_tostring(L, -1) : NULL;
+            if (s && strcmp(s, "left") == 0) t->track = 0;
+            else if (s && strcmp(s, "right") == 0) t->track = 1;
+            else luaL_error(L, "%s: %s: track must be \"left\" or \"right\" (got %s)", fn, w,
+                            s ? s : luaL_typename(L, -1));
+        }
+        lua_pop(L, 1);
+        lua_pushliteral(L, "axle");
+        ty = lua_rawget(L, e);
+        if (ty != LUA_TNIL) {
+            lua_Integer a = lua_isinteger(L, -1) ? lua_tointeger(L, -1) : 0;
+            if (ty == LUA_TNUMBER && !lua_isinteger(L, -1)) {
+                double x = lua_tonumber(L, -1);
+                if (x == floor(x) && x >= 1 && x <= VEH_MAXTYRE) a = (lua_Integer)x;
+            }
+            if (!(a >= 1 && a <= VEH_MAXTYRE))
+                luaL_error(L, "%s: %s: axle must be a whole number in 1 .. %d (got %s)", fn, w, VEH_MAXTYRE,
+                           lua_type(L, -1) == LUA_TNUMBER ? lua_tostring(L, -1) : luaL_typename(L, -1));
+            t->axle = (int)a;
+        }
+        lua_pop(L, 1);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+}
+
+static void setnum(lua_State *L, const char *k, double v)
+{
+    lua_pushnumber(L, v);
+    lua_setfield(L, -2, k);
+}
+
+static void setstr(lua_State *L, const char *k, const char *v)
+{
+    lua_pushstring(L, v);
+    lua_setfield(L, -2, k);
+}
+
+/* push d as a plain table (numbers only, tracks and axles resolved) */
+static void push_desc(lua_State *L, const VehDesc *d)
+{
+    lua_createtable(L, 0, 6);
+    if (d->name[0]) setstr(L, "name", d->name);
+    setnum(L, "g", d->g);
+    setnum(L, "vmu", d->vmu);
+    lua_createtable(L, d->nbody, 0);
+    for (int i = 0; i < d->nbody; i++) {
+        const VehBody *b = &d->body[i];
+        lua_createtable(L, 0, 5);
+        setstr(L, "name", b->name);
+        setnum(L, "mass", b->mass);
+        if (!isnan(b->Iy)) setnum(L, "Iy", b->Iy);
+        if (!isnan(b->Ix)) setnum(L, "Ix", b->Ix);
+        setnum(L, "x", b->x);
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "bodies");
+    lua_createtable(L, d->nlink, 0);
+    for (int i = 0; i < d->nlink; i++) {
+        const VehLink *l = &d->link[i];
+        lua_createtable(L, 0, 12);
+        setstr(L, "name", l->name);
+        setstr(L, "upper", l->upper);
+        setstr(L, "lower", l->lower);
+        setnum(L, "x", l->x);
+        setnum(L, "y", l->y);
+        setnum(L, "k", l->k);
+        setnum(L, "c", l->c);
+        if (!isnan(l->mu)) setnum(L, "mu", l->mu);
+        if (!isnan(l->friction)) setnum(L, "friction", l->friction);
+        if (!isnan(l->vmu)) setnum(L, "vmu", l->vmu);
+        setnum(L, "kbs", l->kbs);
+        if (!isnan(l->fd)) setnum(L, "fd", l->fd);
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "links");
+    lua_createtable(L, d->ntyre, 0);
+    for (int i = 0; i < d->ntyre; i++) {
+        const VehTyre *t = &d->tyre[i];
+        lua_createtable(L, 0, 9);
+        setstr(L, "name", t->name);
+        setstr(L, "body", t->body);
+        setnum(L, "x", t->x);
+        setnum(L, "y", t->y);
+        setnum(L, "k", t->k);
+        setnum(L, "c", t->c);
+        setnum(L, "footprint", t->footprint);
+        setstr(L, "track", t->track == 0 ? "left" : "right");
+        lua_pushinteger(L, t->axle);
+        lua_setfield(L, -2, "axle");
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "tyres");
+}
+
+/* ---- library vehicles (lua/vehicles.lua) ------------------------------- */
+
+/* call vehicles.<name>(args on the stack top) with nres results; an error
+ * becomes "<fn>: <message>" */
+static void lib_call(lua_State *L, const char *name, int nargs, int nres, const char *fn)
+{
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "vrsh.vehicles");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, name);
+    lua_remove(L, -2);                            /* stack: args..., f */
+    lua_insert(L, -1 - nargs);                    /* stack: f, args... */
+    if (lua_pcall(L, nargs, nres, 0) != LUA_OK)
+        luaL_error(L, "%s: %s", fn, lua_isstring(L, -1) ? lua_tostring(L, -1) : "error in lua/vehicles.lua");
+}
+
+/* push the spec of library truck t (at idx) */
+static void lib_spec(lua_State *L, int idx, const char *fn)
+{
+    lua_getiuservalue(L, idx, 1);
+    lua_getfield(L, -1, "lib");
+    lua_remove(L, -2);
+    lib_call(L, "spec", 1, 1, fn);
+}
+
+/* rebuild library truck at idx from the values table on the stack top (popped) */
+static void lib_rebuild(lua_State *L, int idx, const char *fn)
+{
+    idx = lua_absindex(L, idx);
+    int values = lua_gettop(L);
+    lib_spec(L, idx, fn);
+    lua_pushvalue(L, values);
+    lib_call(L, "describe", 2, 1, fn);            /* stack: values, desc */
+    VehDesc *d = scratch_desc(L);
+    read_desc(L, -2, d, fn);
+    compile(L, checktruck(L, idx), d, fn);
+    lua_pop(L, 2);                                /* stack: values */
+    lua_getiuservalue(L, idx, 1);
+    lua_insert(L, -2);
+    lua_setfield(L, -2, "values");
+    lua_pop(L, 1);
+}
+
+/* values[name] = v of library truck at idx into the table on the top,
+ * checked by vehicles.check_value; raises on an unknown name */
+static void lib_setparam(lua_State *L, int idx, int vals, const char *fn, const char *name, int vidx)
+{
+    vidx = lua_absindex(L, vidx);
+    lua_pushstring(L, name);
+    if (lua_rawget(L, vals) == LUA_TNIL) {
+        lua_pop(L, 1);
+        lib_spec(L, idx, fn);
+        lua_pushstring(L, name);
+        lib_call(L, "unknown", 2, 1, fn);
+        luaL_error(L, "%s: %s", fn, lua_tostring(L, -1));
+    }
+    lua_pop(L, 1);
+    if (lua_type(L, vidx) != LUA_TNUMBER)
+        luaL_error(L, "%s: parameter '%s' must be a number (got %s)", fn, name, luaL_typename(L, vidx));
+    lib_spec(L, idx, fn);
+    lua_pushstring(L, name);
+    lua_pushvalue(L, vidx);
+    lib_call(L, "check_value", 3, 1, fn);
+    if (!lua_isnil(L, -1)) luaL_error(L, "%s: parameter '%s' %s", fn, name, lua_tostring(L, -1));
+    lua_pop(L, 1);
+    lua_pushstring(L, name);
+    lua_pushvalue(L, vidx);
+    lua_rawset(L, vals);
+}
+
+/* copy of the values table of library truck at idx, pushed */
+static void lib_values_copy(lua_State *L, int idx)
+{
+    lua_getiuservalue(L, idx, 1);
+    lua_getfield(L, -1, "values");
+    lua_newtable(L);                              /* stack: uv, values, copy */
+    lua_pushnil(L);
+    while (lua_next(L, -3)) {
+        lua_pushvalue(L, -2);
+        lua_insert(L, -2);
+        lua_rawset(L, -4);
+    }
+    lua_remove(L, -2);
+    lua_remove(L, -2);
+}
+
+/* ---- the paper truck's parameters --------------------------------------- */
 
 /* raise "<fn>: unknown parameter 'x' (did you mean a, b?)" */
 static int unknown_param(lua_State *L, const char *fn, const char *what, const char *name)
 {
     char near[160];
     if (names_closest(name, truck_params, sizeof(TruckParam), truck_nparams, 3, near, sizeof near) == 0)
-        names_closest(name, methods, sizeof methods[0], 5, 3, near, sizeof near);
+        names_closest(name, methods, sizeof methods[0], 6, 3, near, sizeof near);
     if (near[0])
         return luaL_error(L, "%s: unknown %s '%s' (did you mean %s?)", fn, what, name, near);
     return luaL_error(L, "%s: unknown %s '%s' (see t:params() for the names)", fn, what, name);
@@ -81,78 +472,231 @@ static void checkstatic(lua_State *L, const Truck *t, const char *fn)
     if (truck_static(t, &s, msg, sizeof msg) != 0) luaL_error(L, "%s: %s", fn, msg);
 }
 
-/* truck.new([overrides]) */
-static int truck_l_new(lua_State *L)
+/* ---- truck.new, truck.build, truck.parameters --------------------------- */
+
+static int new_paper(lua_State *L, int over)
 {
-    int has = !lua_isnoneornil(L, 1);
-    if (has) luaL_checktype(L, 1, LUA_TTABLE);
-    Truck *t = newtruck(L);                               /* stack: overrides, truck */
-    if (has) {
+    LTruck *t = newtruck(L, KIND_PAPER);
+    int ti = lua_gettop(L);
+    if (over) {
         lua_pushnil(L);
-        while (lua_next(L, 1)) {                          /* stack: ..., key, value */
+        while (lua_next(L, over)) {                       /* stack: ..., key, value */
             if (lua_type(L, -2) != LUA_TSTRING)
                 return luaL_error(L, "truck.new: parameter names must be strings (got %s)", luaL_typename(L, -2));
-            setparam(L, t, "truck.new", lua_tostring(L, -2), lua_gettop(L));
+            setparam(L, &t->p, "truck.new", lua_tostring(L, -2), lua_gettop(L));
             lua_pop(L, 1);
         }
-        if (lua_getfield(L, 1, "l5") != LUA_TNIL) checkl5(L, t, "truck.new", lua_tonumber(L, -1));
+        if (lua_getfield(L, over, "l5") != LUA_TNIL) checkl5(L, &t->p, "truck.new", lua_tonumber(L, -1));
         lua_pop(L, 1);
-        checkstatic(L, t, "truck.new");
+        checkstatic(L, &t->p, "truck.new");
     }
+    compile_paper(L, t, "truck.new");
+    lua_settop(L, ti);
     return 1;
 }
 
-/* truck.parameters() -> { {name=, value=, unit=, meaning=}, ... } (defaults) */
+static int new_library(lua_State *L, int nidx, int over)
+{
+    const char *fn = "truck.new";
+    lua_pushvalue(L, nidx);
+    lib_call(L, "spec", 1, 1, fn);                        /* stack: ..., spec */
+    if (lua_getfield(L, -1, "builtin") == LUA_TBOOLEAN && lua_toboolean(L, -1)) {
+        lua_pop(L, 2);
+        return new_paper(L, over);
+    }
+    lua_pop(L, 1);
+    lua_pushvalue(L, -1);
+    lib_call(L, "defaults", 1, 1, fn);                    /* stack: ..., spec, values */
+    int vals = lua_gettop(L);
+    newtruck(L, KIND_LIBRARY);                            /* stack: ..., spec, values, t */
+    int ti = lua_gettop(L);
+    lua_createtable(L, 0, 2);
+    lua_pushvalue(L, nidx);
+    lua_setfield(L, -2, "lib");
+    lua_pushvalue(L, vals);
+    lua_setfield(L, -2, "values");
+    lua_setiuservalue(L, ti, 1);
+    if (over) {
+        lua_pushnil(L);
+        while (lua_next(L, over)) {
+            if (lua_type(L, -2) != LUA_TSTRING)
+                return luaL_error(L, "truck.new: parameter names must be strings (got %s)", luaL_typename(L, -2));
+            lib_setparam(L, ti, vals, fn, lua_tostring(L, -2), -1);
+            lua_pop(L, 1);
+        }
+    }
+    lua_pushvalue(L, vals);
+    lib_rebuild(L, ti, fn);
+    lua_settop(L, ti);
+    return 1;
+}
+
+/* truck.new([overrides]) or truck.new(name [, overrides]) */
+static int truck_l_new(lua_State *L)
+{
+    if (lua_type(L, 1) == LUA_TSTRING) {
+        int over = 0;
+        if (!lua_isnoneornil(L, 2)) {
+            if (!lua_istable(L, 2))
+                return luaL_error(L, "truck.new: argument 2 must be a table of parameters (got %s)",
+                                  luaL_typename(L, 2));
+            over = 2;
+        }
+        return new_library(L, 1, over);
+    }
+    int has = !lua_isnoneornil(L, 1);
+    if (has) luaL_checktype(L, 1, LUA_TTABLE);   /* or a vehicle name (above) */
+    return new_paper(L, has ? 1 : 0);
+}
+
+/* truck.build(desc) */
+static int truck_l_build(lua_State *L)
+{
+    VehDesc *d = scratch_desc(L);
+    read_desc(L, 1, d, "truck.build");
+    LTruck *t = newtruck(L, KIND_BUILT);
+    compile(L, t, d, "truck.build");
+    return 1;
+}
+
+/* truck.parameters() -> { {name=, value=, unit=, meaning=, source=}, ... } (paper defaults) */
 static int truck_l_parameters(lua_State *L)
 {
     lua_createtable(L, truck_nparams, 0);
     for (int i = 0; i < truck_nparams; i++) {
         const TruckParam *p = &truck_params[i];
-        lua_createtable(L, 0, 4);
+        lua_createtable(L, 0, 5);
         lua_pushstring(L, p->name); lua_setfield(L, -2, "name");
         lua_pushnumber(L, p->value); lua_setfield(L, -2, "value");
         lua_pushstring(L, p->unit); lua_setfield(L, -2, "unit");
         lua_pushstring(L, p->meaning); lua_setfield(L, -2, "meaning");
+        lua_pushstring(L, p->source); lua_setfield(L, -2, "source");
         lua_rawseti(L, -2, i + 1);
     }
     return 1;
 }
 
-/* t:params() -> { name = value, ... }, with the derived l5 */
+/* ---- methods ------------------------------------------------------------- */
+
+/* t:params() -> { name = value, ... } */
 static int t_params(lua_State *L)
 {
-    const Truck *t = checktruck(L, 1);
+    LTruck *t = checktruck(L, 1);
+    if (t->kind == KIND_LIBRARY) { lib_values_copy(L, 1); return 1; }
+    if (t->kind == KIND_BUILT) { lua_newtable(L); return 1; }
     lua_createtable(L, 0, truck_nparams + 1);
     for (int i = 0; i < truck_nparams; i++) {
-        lua_pushnumber(L, truck_param_get(t, i));
+        lua_pushnumber(L, truck_param_get(&t->p, i));
         lua_setfield(L, -2, truck_params[i].name);
     }
-    lua_pushnumber(L, truck_l5(t));
+    lua_pushnumber(L, truck_l5(&t->p));
     lua_setfield(L, -2, "l5");
     return 1;
+}
+
+/* generic families of a built vehicle */
+static const char *const built_families[] = { "KT", "CT", "K", "C", "Kbs", "mu", "fd", "M", NULL };
+
+static int scale_built(VehDesc *d, const char *fam, double f)
+{
+    int k;
+    for (k = 0; built_families[k] && strcmp(built_families[k], fam) != 0; k++) {}
+    if (!built_families[k]) return -1;
+    for (int i = 0; i < d->ntyre; i++) {
+        if (k == 0) d->tyre[i].k *= f;
+        if (k == 1) d->tyre[i].c *= f;
+    }
+    for (int i = 0; i < d->nlink; i++) {
+        VehLink *l = &d->link[i];
+        if (k == 2) l->k *= f;
+        if (k == 3) l->c *= f;
+        if (k == 4) l->kbs *= f;
+        if (k == 5) { l->mu *= f; l->friction *= f; }     /* NaN stays NaN: not given */
+        if (k == 6) l->fd *= f;
+    }
+    for (int i = 0; i < d->nbody && k == 7; i++) {
+        d->body[i].mass *= f; d->body[i].Iy *= f; d->body[i].Ix *= f;
+    }
+    return 0;
+}
+
+static double checkfactor(lua_State *L, const char *name)
+{
+    if (lua_type(L, -1) != LUA_TNUMBER)
+        luaL_error(L, "truck:scale: factor '%s' must be a number (got %s)", name, luaL_typename(L, -1));
+    double f = lua_tonumber(L, -1);
+    if (!(f >= 0.0) || f > 1e300) {
+        char buf[32];
+        luaL_error(L, "truck:scale: factor '%s' must be a finite number >= 0 (got %s)", name,
+                   vrsh_fmtnum(buf, sizeof buf, f));
+    }
+    return f;
 }
 
 /* t:scale{family = factor, ...} -> new truck */
 static int t_scale(lua_State *L)
 {
-    const Truck *src = checktruck(L, 1);
+    LTruck *src = checktruck(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
-    Truck *t = newtruck(L);                               /* stack: t, factors, new */
-    *t = *src;
+    LTruck *t = newtruck(L, src->kind);                   /* stack: t, factors, new */
+    int ti = lua_gettop(L);
+    t->p = src->p;
+    if (src->kind == KIND_LIBRARY) {
+        lua_getiuservalue(L, 1, 1);
+        lua_getfield(L, -1, "lib");
+        lib_values_copy(L, 1);                            /* stack: ..., uv, lib, values */
+        int vals = lua_gettop(L);
+        lua_createtable(L, 0, 2);
+        lua_pushvalue(L, vals - 1); lua_setfield(L, -2, "lib");
+        lua_pushvalue(L, vals); lua_setfield(L, -2, "values");
+        lua_setiuservalue(L, ti, 1);
+        lua_pushnil(L);
+        while (lua_next(L, 2)) {
+            if (lua_type(L, -2) != LUA_TSTRING)
+                return luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
+            const char *name = lua_tostring(L, -2);
+            double f = checkfactor(L, name);
+            lib_spec(L, 1, "truck:scale");
+            lua_pushvalue(L, vals);
+            lua_pushstring(L, name);
+            lua_pushnumber(L, f);
+            lib_call(L, "scale", 4, 1, "truck:scale");    /* returns nil or an error message */
+            if (!lua_isnil(L, -1)) return luaL_error(L, "truck:scale: %s", lua_tostring(L, -1));
+            lua_pop(L, 2);
+        }
+        lua_pushvalue(L, vals);
+        lib_rebuild(L, ti, "truck:scale");
+        lua_settop(L, ti);
+        return 1;
+    }
+    if (src->kind == KIND_BUILT) {
+        VehDesc *d = scratch_desc(L);
+        *d = src->veh->desc;
+        lua_pushnil(L);
+        while (lua_next(L, 2)) {
+            if (lua_type(L, -2) != LUA_TSTRING)
+                return luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
+            const char *name = lua_tostring(L, -2);
+            double f = checkfactor(L, name);
+            if (scale_built(d, name, f) != 0) {
+                const char *near = vrsh_closest(name, built_families);
+                if (near) return luaL_error(L, "truck:scale: unknown family '%s' (did you mean '%s'?)", name, near);
+                return luaL_error(L, "truck:scale: unknown family '%s' (families of a built vehicle: KT CT K C "
+                                  "Kbs mu fd M)", name);
+            }
+            lua_pop(L, 1);
+        }
+        compile(L, t, d, "truck:scale");
+        lua_settop(L, ti);
+        return 1;
+    }
     lua_pushnil(L);
     while (lua_next(L, 2)) {
         if (lua_type(L, -2) != LUA_TSTRING)
             return luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
         const char *name = lua_tostring(L, -2);
-        if (lua_type(L, -1) != LUA_TNUMBER)
-            return luaL_error(L, "truck:scale: factor '%s' must be a number (got %s)", name, luaL_typename(L, -1));
-        double f = lua_tonumber(L, -1);
-        if (!(f >= 0.0) || f > 1e300) {
-            char buf[32];
-            return luaL_error(L, "truck:scale: factor '%s' must be a finite number >= 0 (got %s)", name,
-                              vrsh_fmtnum(buf, sizeof buf, f));
-        }
-        if (truck_scale(t, name, f) != 0) {
+        double f = checkfactor(L, name);
+        if (truck_scale(&t->p, name, f) != 0) {
             char near[160];
             if (names_closest(name, truck_families, sizeof truck_families[0], truck_nfamilies, 3, near, sizeof near) ||
                 names_closest(name, truck_params, sizeof(TruckParam), truck_nparams, 3, near, sizeof near))
@@ -163,7 +707,8 @@ static int t_scale(lua_State *L)
         lua_pop(L, 1);
     }
     char msg[200];
-    if (truck_validate(t, msg, sizeof msg) != 0) return luaL_error(L, "truck:scale: %s", msg);
+    if (truck_validate(&t->p, msg, sizeof msg) != 0) return luaL_error(L, "truck:scale: %s", msg);
+    compile_paper(L, t, "truck:scale");
     return 1;
 }
 
@@ -173,104 +718,211 @@ static void setnums(lua_State *L, const double *v, int n, double f)
     for (int i = 0; i < n; i++) { lua_pushnumber(L, f * v[i]); lua_rawseti(L, -2, i + 1); }
 }
 
-/* t:static() -> { wheels = {10}, axles = {5}, suspension = {3}, kingpin = N, total = N } */
+/* t:static() -> { tyres = {{name, axle, force}}, links = {{name, force}}, wheels, axles, total }
+ * (the paper's truck also suspension = {S1, S2, S3} and kingpin) */
 static int t_static(lua_State *L)
 {
-    const Truck *t = checktruck(L, 1);
-    TruckStatic s;
-    char msg[200];
-    if (truck_static(t, &s, msg, sizeof msg) != 0) return luaL_error(L, "truck:static: %s", msg);
-    double w[10];
-    for (int a = 0; a < 5; a++) w[2 * a] = w[2 * a + 1] = s.FS[a];
-    lua_createtable(L, 0, 5);
-    setnums(L, w, 10, 1.0); lua_setfield(L, -2, "wheels");
-    setnums(L, s.FS, 5, 2.0); lua_setfield(L, -2, "axles");
-    setnums(L, s.S, 3, 1.0); lua_setfield(L, -2, "suspension");
-    lua_pushnumber(L, s.Pk); lua_setfield(L, -2, "kingpin");
-    lua_pushnumber(L, s.total); lua_setfield(L, -2, "total");
+    LTruck *t = checktruck(L, 1);
+    const Vehicle *v = t->veh;
+    lua_createtable(L, 0, 7);
+    setnums(L, v->tFS, v->ntyre, 1.0); lua_setfield(L, -2, "wheels");
+    setnums(L, v->axle_FS, v->naxle, 1.0); lua_setfield(L, -2, "axles");
+    double total = 0.0;
+    for (int i = 0; i < v->ntyre; i++) total += v->tFS[i];
+    setnum(L, "total", total);
+    lua_createtable(L, v->ntyre, 0);
+    for (int i = 0; i < v->ntyre; i++) {
+        lua_createtable(L, 0, 3);
+        setstr(L, "name", v->desc.tyre[i].name);
+        lua_pushinteger(L, v->taxle[i] + 1); lua_setfield(L, -2, "axle");
+        setnum(L, "force", v->tFS[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "tyres");
+    lua_createtable(L, v->nlink, 0);
+    for (int i = 0; i < v->nlink; i++) {
+        lua_createtable(L, 0, 2);
+        setstr(L, "name", v->desc.link[i].name);
+        setnum(L, "force", v->S[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "links");
+    if (t->kind == KIND_PAPER) {
+        TruckStatic s;
+        char msg[200];
+        if (truck_static(&t->p, &s, msg, sizeof msg) != 0) return luaL_error(L, "truck:static: %s", msg);
+        setnums(L, s.S, 3, 1.0); lua_setfield(L, -2, "suspension");
+        setnum(L, "kingpin", s.Pk);
+    }
     return 1;
 }
 
-/* t:distances() -> { d1, ..., d5 } (m behind the front axle) */
+/* t:distances() -> per axle, the distance of its front-most tyre behind the front-most tyre (m) */
 static int t_distances(lua_State *L)
 {
-    double d[5];
-    truck_distances(checktruck(L, 1), d);
-    setnums(L, d, 5, 1.0);
+    const Vehicle *v = checktruck(L, 1)->veh;
+    double d[VEH_MAXTYRE];
+    for (int a = 0; a < v->naxle; a++) d[a] = INFINITY;
+    for (int i = 0; i < v->ntyre; i++) d[v->taxle[i]] = fmin(d[v->taxle[i]], v->toff[i]);
+    setnums(L, d, v->naxle, 1.0);
     return 1;
+}
+
+static void copy_into(lua_State *L, int src_idx)
+{
+    src_idx = lua_absindex(L, src_idx);
+    LTruck *src = checktruck(L, src_idx);
+    LTruck *t = newtruck(L, src->kind);
+    t->p = src->p;
+    t->veh = vehicle_ref(src->veh);
+    if (src->kind == KIND_LIBRARY) {
+        lua_createtable(L, 0, 2);
+        lua_getiuservalue(L, src_idx, 1);
+        lua_getfield(L, -1, "lib");
+        lua_setfield(L, -3, "lib");
+        lua_pop(L, 1);
+        lib_values_copy(L, src_idx);
+        lua_setfield(L, -2, "values");
+        lua_setiuservalue(L, -2, 1);
+    }
+}
+
+void vrsh_pushtruck(lua_State *L, int idx)
+{
+    copy_into(L, idx);
 }
 
 static int t_copy(lua_State *L)
 {
-    vrsh_pushtruck(L, checktruck(L, 1));
+    checktruck(L, 1);
+    copy_into(L, 1);
+    return 1;
+}
+
+static int t_describe(lua_State *L)
+{
+    push_desc(L, &checktruck(L, 1)->veh->desc);
     return 1;
 }
 
 static const luaL_Reg meth[] = {
     { "params", t_params }, { "scale", t_scale }, { "static", t_static },
-    { "distances", t_distances }, { "copy", t_copy }, { NULL, NULL }
+    { "distances", t_distances }, { "copy", t_copy }, { "describe", t_describe }, { NULL, NULL }
 };
 
 /* t.name: a method, a parameter, or l5 */
 static int t_index(lua_State *L)
 {
-    const Truck *t = checktruck(L, 1);
+    LTruck *t = checktruck(L, 1);
     const char *k = luaL_checkstring(L, 2);
-    int i = truck_param_index(k);
-    if (i >= 0) { lua_pushnumber(L, truck_param_get(t, i)); return 1; }
     for (const luaL_Reg *m = meth; m->name; m++)
         if (strcmp(m->name, k) == 0) { lua_pushcfunction(L, m->func); return 1; }
-    if (strcmp(k, "l5") == 0) { lua_pushnumber(L, truck_l5(t)); return 1; }
+    if (t->kind == KIND_LIBRARY) {
+        lua_getiuservalue(L, 1, 1);
+        lua_getfield(L, -1, "values");
+        lua_pushvalue(L, 2);
+        if (lua_rawget(L, -2) == LUA_TNUMBER) return 1;
+        lib_spec(L, 1, "truck");
+        lua_pushvalue(L, 2);
+        lib_call(L, "unknown", 2, 1, "truck");
+        return luaL_error(L, "truck: %s", lua_tostring(L, -1));
+    }
+    if (t->kind == KIND_BUILT) {
+        const char *near = vrsh_closest(k, methods);
+        if (near) return luaL_error(L, "truck: unknown method '%s' (did you mean '%s'?)", k, near);
+        return luaL_error(L, "truck: unknown field '%s' (a built vehicle has no named parameters; "
+                          "see t:describe())", k);
+    }
+    int i = truck_param_index(k);
+    if (i >= 0) { lua_pushnumber(L, truck_param_get(&t->p, i)); return 1; }
+    if (strcmp(k, "l5") == 0) { lua_pushnumber(L, truck_l5(&t->p)); return 1; }
     return unknown_param(L, "truck", "parameter or method", k);
 }
 
 /* t.name = value: checked, and the static loads must stay possible */
 static int t_newindex(lua_State *L)
 {
-    Truck *t = checktruck(L, 1);
+    LTruck *t = checktruck(L, 1);
     const char *k = luaL_checkstring(L, 2);
     for (const luaL_Reg *m = meth; m->name; m++)
         if (strcmp(m->name, k) == 0) return luaL_error(L, "truck: '%s' is a method, not a parameter", k);
-    Truck trial = *t;
+    if (t->kind == KIND_LIBRARY) {
+        lib_values_copy(L, 1);
+        int vals = lua_gettop(L);
+        lib_setparam(L, 1, vals, "truck", k, 3);
+        lib_rebuild(L, 1, "truck");
+        return 0;
+    }
+    if (t->kind == KIND_BUILT)
+        return luaL_error(L, "truck: a built vehicle has no named parameters (tried to set '%s'); "
+                          "change its description and build it again: d = t:describe(); ...; truck.build(d)", k);
+    Truck trial = t->p;
     setparam(L, &trial, "truck", k, 3);
     if (strcmp(k, "l5") == 0) checkl5(L, &trial, "truck", lua_tonumber(L, 3));
     checkstatic(L, &trial, "truck");
-    *t = trial;
+    Truck old = t->p;
+    t->p = trial;
+    VehDesc *d = scratch_desc(L);
+    truck_describe(&t->p, d);
+    char err[300];
+    Vehicle *v = vehicle_new(d, err, sizeof err);
+    if (!v) { t->p = old; return luaL_error(L, "truck: %s", err); }
+    vehicle_unref(t->veh);
+    t->veh = v;
     return 0;
 }
 
 static int t_tostring(lua_State *L)
 {
-    const Truck *t = checktruck(L, 1);
-    TruckStatic s;
-    char msg[200], buf[400];
-    if (truck_static(t, &s, msg, sizeof msg) != 0) { lua_pushfstring(L, "truck (%s)", msg); return 1; }
-    Truck d;
-    truck_default(&d);
-    int changed = 0;
-    char names[120] = "";
-    for (int i = 0; i < truck_nparams; i++)
-        if (truck_param_get(t, i) != truck_param_get(&d, i)) {
-            if (changed < 4) {
-                size_t len = strlen(names);
-                snprintf(names + len, sizeof names - len, "%s%s", changed ? " " : "", truck_params[i].name);
+    LTruck *t = checktruck(L, 1);
+    const Vehicle *v = t->veh;
+    char buf[600];
+    double tonne = v->desc.g * 1000.0;
+    if (t->kind == KIND_PAPER) {
+        const Truck *p = &t->p;
+        TruckStatic s;
+        char msg[200];
+        if (truck_static(p, &s, msg, sizeof msg) != 0) { lua_pushfstring(L, "truck (%s)", msg); return 1; }
+        Truck d;
+        truck_default(&d);
+        int changed = 0;
+        char names[120] = "";
+        for (int i = 0; i < truck_nparams; i++)
+            if (truck_param_get(p, i) != truck_param_get(&d, i)) {
+                if (changed < 4) {
+                    size_t len = strlen(names);
+                    snprintf(names + len, sizeof names - len, "%s%s", changed ? " " : "", truck_params[i].name);
+                }
+                changed++;
             }
-            changed++;
-        }
-    double tonne = t->g * 1000.0;
-    snprintf(buf, sizeof buf, "truck: %.3f t (M1 %.0f kg, M2 %.0f kg); axle loads %.2f %.2f %.2f %.2f %.2f t",
-             s.total / tonne, t->M1, t->M2, 2 * s.FS[0] / tonne, 2 * s.FS[1] / tonne,
-             2 * s.FS[2] / tonne, 2 * s.FS[3] / tonne, 2 * s.FS[4] / tonne);
-    if (changed)
-        lua_pushfstring(L, "%s; %d changed: %s%s", buf, changed, names, changed > 4 ? " ..." : "");
-    else
-        lua_pushfstring(L, "%s; paper defaults", buf);
+        snprintf(buf, sizeof buf, "truck: %.3f t (M1 %.0f kg, M2 %.0f kg); axle loads %.2f %.2f %.2f %.2f %.2f t",
+                 s.total / tonne, p->M1, p->M2, 2 * s.FS[0] / tonne, 2 * s.FS[1] / tonne,
+                 2 * s.FS[2] / tonne, 2 * s.FS[3] / tonne, 2 * s.FS[4] / tonne);
+        if (changed)
+            lua_pushfstring(L, "%s; %d changed: %s%s", buf, changed, names, changed > 4 ? " ..." : "");
+        else
+            lua_pushfstring(L, "%s; paper defaults", buf);
+        return 1;
+    }
+    size_t n = 0;
+    double total = 0.0;
+    for (int i = 0; i < v->ntyre; i++) total += v->tFS[i];
+    n += (size_t)snprintf(buf + n, sizeof buf - n, "truck '%s': %.3f t; %d axle%s, loads",
+                          v->desc.name[0] ? v->desc.name : "built", total / tonne, v->naxle, v->naxle == 1 ? "" : "s");
+    for (int a = 0; a < v->naxle && n < sizeof buf - 16; a++)
+        n += (size_t)snprintf(buf + n, sizeof buf - n, " %.2f", v->axle_FS[a] / tonne);
+    if (n < sizeof buf)
+        snprintf(buf + n, sizeof buf - n, " t; %d bodies, %d DOFs, %d links, %d tyres",
+                 v->desc.nbody, v->ndof, v->nlink, v->ntyre);
+    lua_pushstring(L, buf);
     return 1;
 }
 
 static int t_gc(lua_State *L)
 {
-    (void)L;     /* the parameters live inside the userdata: nothing to free */
+    LTruck *t = checktruck(L, 1);
+    vehicle_unref(t->veh);                        /* twice is harmless */
+    t->veh = NULL;
     return 0;
 }
 
@@ -280,7 +932,7 @@ static const luaL_Reg metameth[] = {
 };
 
 static const luaL_Reg truck_lib[] = {
-    { "new", truck_l_new }, { "parameters", truck_l_parameters }, { NULL, NULL }
+    { "new", truck_l_new }, { "build", truck_l_build }, { "parameters", truck_l_parameters }, { NULL, NULL }
 };
 
 int vrsh_open_truck(lua_State *L)
@@ -288,7 +940,7 @@ int vrsh_open_truck(lua_State *L)
     luaL_newmetatable(L, TRUCK_MT);
     luaL_setfuncs(L, metameth, 0);
     /* __complete: names for the session's tab completion (read with rawget) */
-    lua_createtable(L, truck_nparams + 6, 0);
+    lua_createtable(L, truck_nparams + 8, 0);
     int n = 0;
     for (int i = 0; i < truck_nparams; i++) {
         lua_pushstring(L, truck_params[i].name);

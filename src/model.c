@@ -1,52 +1,18 @@
-/* model.c — force elements (MODEL.md §5), road input (§6) and equations of
- * motion (§7) of the 14-DOF tractor-semitrailer.  Sums over the two sides are
- * written as (L + R) and the roll sums as (L - R), so that mirrored roads give
- * mirrored results to the last bit. */
+/* model.c — forces of links and tyres and the equations of motion of any
+ * vehicle (vrsh-model(7), FORCES, EQUATIONS OF MOTION), as loops over the
+ * compiled rows of vehicle.c: each element's compression (or wheel
+ * displacement) is a short dot product with the state, and its force goes
+ * back through the same row (J^T F).  Mirror pairs are summed pairwise before
+ * they reach a DOF, so mirrored roads give mirrored results to the last bit. */
 #include "model.h"
 #include <math.h>
 #include <string.h>
 
-const char *const model_coord_names[MODEL_NDOF] = {
-    "z_c", "theta_c", "phi_c", "z_s", "theta_s", "phi_s", "z_1", "phi_1",
-    "z_2", "theta_2", "phi_2", "z_3", "theta_3", "phi_3"
-};
-const char *const model_wheel_names[MODEL_NWHEEL] = {
-    "1L", "1R", "2L", "2R", "3L", "3R", "4L", "4R", "5L", "5R"
-};
-const char *const model_susp_names[MODEL_NSUSP] = { "1L", "1R", "2L", "2R", "3L", "3R" };
-
-int model_init(Model *m, const Truck *t, const Road *r, double v, char *err, size_t errlen)
+void model_init(Model *m, const Vehicle *veh, const Road *r, double v)
 {
-    memset(m, 0, sizeof *m);
-    if (truck_validate(t, err, errlen) != 0) return -1;
-    m->p = *t;
-    truck_static(t, &m->st, err, errlen);
+    m->veh = veh;
     m->road = r;
     m->v = v;
-    truck_distances(t, m->d);
-    const double KT[5] = { t->KT1, t->KT2, t->KT3, t->KT4, t->KT5 };
-    const double CT[5] = { t->CT1, t->CT2, t->CT3, t->CT4, t->CT5 };
-    for (int a = 0; a < 5; a++) {
-        m->FS[a] = m->st.FS[a];
-        m->KT[a] = KT[a];
-        m->CT[a] = CT[a];
-        m->dS[a] = m->FS[a] / KT[a];
-    }
-    const double K[3] = { t->K1, t->K2, t->K3 }, C[3] = { t->C1, t->C2, t->C3 };
-    const double Kbs[3] = { t->Kbs1, t->Kbs2, t->Kbs3 }, fd[3] = { t->fd1, t->fd2, t->fd3 };
-    const double mu[3] = { t->mu1, t->mu2, t->mu3 }, b[3] = { t->b1, t->b2, t->b3 };
-    for (int g = 0; g < 3; g++) {
-        m->K[g] = K[g]; m->C[g] = C[g]; m->Kbs[g] = Kbs[g]; m->fd[g] = fd[g];
-        m->fr[g] = mu[g] * m->st.S[g] / 2.0;
-        m->b[g] = b[g];
-    }
-    m->inv_vmu = 1.0 / t->vmu;
-    const double mass[MODEL_NDOF] = {
-        t->M1, t->Icy, t->Icx, t->M2, t->Isy, t->Isx, t->mA1, t->I1x,
-        t->mA2, t->I2y, t->I2x, t->mA3, t->I3y, t->I3x
-    };
-    for (int i = 0; i < MODEL_NDOF; i++) m->inv_mass[i] = 1.0 / mass[i];
-    return 0;
 }
 
 /* tanh to within a few ulp, about three times faster than the C library's
@@ -63,36 +29,46 @@ static inline double tanh_fast(double x)
     return copysign(t, x);      /* NaN stays NaN */
 }
 
-/* Suspension force of group g (MODEL.md §5.1), compression d, rate dd. */
-static inline double susp_force(const Model *m, int g, double d, double dd)
+/* the force of a link (up on its upper body) at compression d, rate dd */
+static inline double link_force(const VehUnit *U, double d, double dd)
 {
-    double F = m->K[g] * d + m->C[g] * dd + m->fr[g] * tanh_fast(dd * m->inv_vmu);
-    if (d > m->fd[g]) F += m->Kbs[g] * (d - m->fd[g]);
+    double F = U->k * d + U->c * dd;
+    if (U->fr != 0.0) F += U->fr * tanh_fast(dd * U->inv_vmu);
+    if (d > U->fd) F += U->kbs * (d - U->fd);
     return F;
 }
 
-/* Total tyre force of axle a (MODEL.md §5.2): wheel displacement xi and rate
- * xid, road height r and rate rd under it. */
-static inline double tyre_force(const Model *m, int a, double xi, double xid, double r, double rd)
+/* the total force of a tyre on the road (>= 0): static load FS and
+ * compression dS, road minus wheel u, road rate minus wheel rate ud */
+static inline double tyre_force(const VehUnit *U, int s, double u, double ud)
 {
-    double u = r - xi;
-    if (!(m->dS[a] + u > 0.0)) return 0.0;
-    /* KT*delta + CT*(rd - xid) with delta = dS + u; KT*dS is F_S exactly */
-    double F = m->FS[a] + m->KT[a] * u + m->CT[a] * (rd - xid);
+    if (!(U->dS[s] + u > 0.0)) return 0.0;
+    /* k*delta + c*(rd - xid) with delta = dS + u; k*dS is F_S */
+    double F = U->FS[s] + U->k * u + U->c * ud;
     return F > 0.0 ? F : 0.0;
 }
 
 void model_road(const Model *m, double t, ModelRoad *in)
 {
+    const Vehicle *v = m->veh;
     double vt = m->v * t;
-    for (int a = 0; a < 5; a++) {
-        double x = vt - m->d[a];
-        for (int s = 0; s < 2; s++) {
-            double h = 0.0, dh = 0.0;
-            if (m->road) road_eval(m->road, s, x, &h, &dh);
-            in->r[a][s] = h;
-            in->rd[a][s] = m->v * dh;
+    for (int k = 0; k < v->ntyre; k++) {
+        double x = vt - v->toff[k], h = 0.0, dh = 0.0;
+        if (m->road) {
+            double L = v->tL[k];
+            if (L > 0.0) {
+                /* the mean over the footprint, and its rate */
+                double h1, h2, s;
+                h = road_integral(m->road, v->ttrack[k], x - 0.5 * L, x + 0.5 * L) / L;
+                road_eval(m->road, v->ttrack[k], x + 0.5 * L, &h2, &s);
+                road_eval(m->road, v->ttrack[k], x - 0.5 * L, &h1, &s);
+                dh = (h2 - h1) / L;
+            } else {
+                road_eval(m->road, v->ttrack[k], x, &h, &dh);
+            }
         }
+        in->r[k] = h;
+        in->rd[k] = m->v * dh;
     }
 }
 
@@ -106,76 +82,73 @@ void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D)
 {
-    const Truck *p = &m->p;
-    const double *q = y, *w = y + MODEL_NDOF;
-    const double b1 = m->b[0], b2 = m->b[1], b3 = m->b[2], bk = p->bk;
+    const Vehicle *v = m->veh;
+    const int n = v->ndof;
+    const double *q = y, *w = y + n;
+    double SR[2 * (VEH_MAXLINK + VEH_MAXTYRE) + 1], dl[VEH_MAXLINK];
 
-    double Fs[3][2], Dl[3][2], Fk[2], T[5][2];
-    for (int s = 0; s < 2; s++) {
-        double sg = s == 0 ? 1.0 : -1.0;
-        /* suspensions: axle point minus body point */
-        double d1 = (q[Q_Z1] + sg * b1 * q[Q_PH1]) - (q[Q_ZC] + p->l1 * q[Q_THC] + sg * b1 * q[Q_PHC]);
-        double v1 = (w[Q_Z1] + sg * b1 * w[Q_PH1]) - (w[Q_ZC] + p->l1 * w[Q_THC] + sg * b1 * w[Q_PHC]);
-        double d2 = (q[Q_Z2] + sg * b2 * q[Q_PH2]) - (q[Q_ZC] - p->l2 * q[Q_THC] + sg * b2 * q[Q_PHC]);
-        double v2 = (w[Q_Z2] + sg * b2 * w[Q_PH2]) - (w[Q_ZC] - p->l2 * w[Q_THC] + sg * b2 * w[Q_PHC]);
-        double d3 = (q[Q_Z3] + sg * b3 * q[Q_PH3]) - (q[Q_ZS] - p->l6 * q[Q_THS] + sg * b3 * q[Q_PHS]);
-        double v3 = (w[Q_Z3] + sg * b3 * w[Q_PH3]) - (w[Q_ZS] - p->l6 * w[Q_THS] + sg * b3 * w[Q_PHS]);
-        Dl[0][s] = d1; Dl[1][s] = d2; Dl[2][s] = d3;
-        Fs[0][s] = susp_force(m, 0, d1, v1);
-        Fs[1][s] = susp_force(m, 1, d2, v2);
-        Fs[2][s] = susp_force(m, 2, d3, v3);
-        /* fifth wheel: tractor point at x = -l10, trailer point at x = +l9 */
-        double wt = q[Q_ZC] - p->l10 * q[Q_THC] + sg * bk * q[Q_PHC];
-        double ws = q[Q_ZS] + p->l9 * q[Q_THS] + sg * bk * q[Q_PHS];
-        double vtr = w[Q_ZC] - p->l10 * w[Q_THC] + sg * bk * w[Q_PHC];
-        double vs = w[Q_ZS] + p->l9 * w[Q_THS] + sg * bk * w[Q_PHS];
-        Fk[s] = p->Kk * (wt - ws) + p->Ck * (vtr - vs);
-        /* tyres: wheel points */
-        double xi[5], xid[5];
-        xi[0] = q[Q_Z1] + sg * b1 * q[Q_PH1];
-        xid[0] = w[Q_Z1] + sg * b1 * w[Q_PH1];
-        xi[1] = q[Q_Z2] + p->l3 * q[Q_TH2] + sg * b2 * q[Q_PH2];
-        xid[1] = w[Q_Z2] + p->l3 * w[Q_TH2] + sg * b2 * w[Q_PH2];
-        xi[2] = q[Q_Z2] - p->l4 * q[Q_TH2] + sg * b2 * q[Q_PH2];
-        xid[2] = w[Q_Z2] - p->l4 * w[Q_TH2] + sg * b2 * w[Q_PH2];
-        xi[3] = q[Q_Z3] + p->l7 * q[Q_TH3] + sg * b3 * q[Q_PH3];
-        xid[3] = w[Q_Z3] + p->l7 * w[Q_TH3] + sg * b3 * w[Q_PH3];
-        xi[4] = q[Q_Z3] - p->l8 * q[Q_TH3] + sg * b3 * q[Q_PH3];
-        xid[4] = w[Q_Z3] - p->l8 * w[Q_TH3] + sg * b3 * w[Q_PH3];
-        for (int a = 0; a < 5; a++) {
-            double F = tyre_force(m, a, xi[a], xid[a], in->r[a][s], in->rd[a][s]);
-            if (FT) FT[2 * a + s] = F;
-            T[a][s] = F - m->FS[a];     /* dynamic part felt by the axle */
+    for (int k = 0; k < v->nlunit; k++) {
+        const VehUnit *U = &v->lu[k];
+        const int *i = U->zd, *ip = U->pd;
+        const double *c = U->zc, *cp = U->pc;
+        /* two short sums, not one chain: the lower body's terms, the upper's */
+        double z = (c[0] * q[i[0]] + c[1] * q[i[1]]) + (c[2] * q[i[2]] + c[3] * q[i[3]]);
+        double zd = (c[0] * w[i[0]] + c[1] * w[i[1]]) + (c[2] * w[i[2]] + c[3] * w[i[3]]);
+        double p = cp[0] * q[ip[0]] + cp[1] * q[ip[1]], pd = cp[0] * w[ip[0]] + cp[1] * w[ip[1]];
+        double Fa = link_force(U, z + p, zd + pd);
+        dl[U->e] = z + p;
+        if (U->pair) {
+            double Fb = link_force(U, z - p, zd - pd);
+            dl[U->e + 1] = z - p;
+            SR[2 * k] = Fa + Fb;
+            SR[2 * k + 1] = Fa - Fb;
+        } else {
+            SR[2 * k] = SR[2 * k + 1] = Fa;
+        }
+    }
+    double *ST = SR + 2 * v->nlunit;
+    for (int k = 0; k < v->ntunit; k++) {
+        const VehUnit *U = &v->tu[k];
+        int t = U->e;
+        const int *i = U->zd;
+        const double *c = U->zc;
+        double z = c[0] * q[i[0]] + c[1] * q[i[1]], zd = c[0] * w[i[0]] + c[1] * w[i[1]];
+        double p = U->pc[0] * q[U->pd[0]], pd = U->pc[0] * w[U->pd[0]];
+        double Fa = tyre_force(U, 0, in->r[t] - (z + p), in->rd[t] - (zd + pd));
+        if (FT) FT[t] = Fa;
+        double Ta = Fa - U->FS[0];     /* the dynamic part, felt by the body */
+        if (U->pair) {
+            double Fb = tyre_force(U, 1, in->r[t + 1] - (z - p), in->rd[t + 1] - (zd - pd));
+            if (FT) FT[t + 1] = Fb;
+            double Tb = Fb - U->FS[1];
+            ST[2 * k] = Ta + Tb;
+            ST[2 * k + 1] = Ta - Tb;
+        } else {
+            ST[2 * k] = ST[2 * k + 1] = Ta;
         }
     }
     if (D)
-        for (int g = 0; g < 3; g++) { D[2 * g] = Dl[g][0]; D[2 * g + 1] = Dl[g][1]; }
-
-    /* sums over sides (S) and roll differences (R: L - R) */
-    double S1 = Fs[0][0] + Fs[0][1], R1 = Fs[0][0] - Fs[0][1];
-    double S2 = Fs[1][0] + Fs[1][1], R2 = Fs[1][0] - Fs[1][1];
-    double S3 = Fs[2][0] + Fs[2][1], R3 = Fs[2][0] - Fs[2][1];
-    double Sk = Fk[0] + Fk[1], Rk = Fk[0] - Fk[1];
-    double ST[5], RT[5];
-    for (int a = 0; a < 5; a++) { ST[a] = T[a][0] + T[a][1]; RT[a] = T[a][0] - T[a][1]; }
-
-    double acc[MODEL_NDOF];
-    acc[Q_ZC] = S1 + S2 - Sk;
-    acc[Q_THC] = p->l1 * S1 - p->l2 * S2 + p->l10 * Sk;
-    acc[Q_PHC] = b1 * R1 + b2 * R2 - bk * Rk;
-    acc[Q_ZS] = S3 + Sk;
-    acc[Q_THS] = -p->l6 * S3 + p->l9 * Sk;
-    acc[Q_PHS] = b3 * R3 + bk * Rk;
-    acc[Q_Z1] = ST[0] - S1;
-    acc[Q_PH1] = b1 * (RT[0] - R1);
-    acc[Q_Z2] = ST[1] + ST[2] - S2;
-    acc[Q_TH2] = p->l3 * ST[1] - p->l4 * ST[2];
-    acc[Q_PH2] = b2 * (RT[1] + RT[2] - R2);
-    acc[Q_Z3] = ST[3] + ST[4] - S3;
-    acc[Q_TH3] = p->l7 * ST[3] - p->l8 * ST[4];
-    acc[Q_PH3] = b3 * (RT[3] + RT[4] - R3);
-    for (int i = 0; i < MODEL_NDOF; i++) {
-        dy[i] = w[i];
-        dy[MODEL_NDOF + i] = acc[i] * m->inv_mass[i];
+        for (int k = 0; k < v->nsusp; k++) D[k] = dl[v->susp_link[k]];
+    for (int i = 0; i < n; i++) dy[i] = w[i];
+    /* padding terms: coefficient 0 on the slot that holds 0, adding exactly 0 */
+    SR[v->zslot] = 0.0;
+    if (v->gw == 3) {
+        for (int i = 0; i < n; i++) {
+            const int *s = v->gpslot[i];
+            const double *c = v->gpcoef[i];
+            dy[n + i] = c[0] * SR[s[0]] + c[1] * SR[s[1]] + c[2] * SR[s[2]];
+        }
+    } else if (v->gw == 4) {
+        for (int i = 0; i < n; i++) {
+            const int *s = v->gpslot[i];
+            const double *c = v->gpcoef[i];
+            dy[n + i] = (c[0] * SR[s[0]] + c[1] * SR[s[1]]) + (c[2] * SR[s[2]] + c[3] * SR[s[3]]);
+        }
+    } else {
+        for (int i = 0; i < n; i++) {
+            double a = 0.0;
+            for (int j = v->gstart[i]; j < v->gstart[i + 1]; j++) a += v->gcoef[j] * SR[v->gslot[j]];
+            dy[n + i] = a * v->inv_mass[i];
+        }
     }
 }

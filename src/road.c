@@ -292,3 +292,42 @@ Road *road_bump(double height, double length, double at, int sides, int shape,
     if (r) snprintf(r->origin, sizeof r->origin, "bump");
     return r;
 }
+
+/* the integral of the spline piece of interval i from its start to t (0 <= t <= dx) */
+static double piece_integral(const Road *r, int side, size_t i, double t)
+{
+    double d = r->dx;
+    const double *y = r->h[side] + i, *m = r->m[side] + i;
+    double b = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
+    double c2 = 0.5 * m[0], c3 = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
+    return t * (y[0] + t * (0.5 * b + t * (c2 / 3.0 + t * 0.25 * c3)));
+}
+
+/* the integral from the start of interval i(x) to x, and that interval */
+static double partial(const Road *r, int side, double x, size_t *iout)
+{
+    double u = x * r->inv_dx;
+    size_t i = (size_t)u;
+    if (i >= r->n - 1) i = r->n - 2;
+    *iout = i;
+    return piece_integral(r, side, i, x - (double)i * r->dx);
+}
+
+double road_integral(const Road *r, int side, double a, double b)
+{
+    if (!(b > a)) return 0.0;
+    double end = road_length(r), s = 0.0;
+    if (b > end) {                           /* past the end: the last height */
+        double lo = a > end ? a : end;
+        s += r->h[side][r->n - 1] * (b - lo);
+        b = lo;
+    }
+    if (a < 0.0) a = 0.0;                    /* the flat approach adds nothing */
+    if (!(b > a)) return s;
+    size_t ia, ib;
+    double pa = partial(r, side, a, &ia), pb = partial(r, side, b, &ib);
+    if (ia == ib) return s + (pb - pa);
+    s += piece_integral(r, side, ia, r->dx) - pa;
+    for (size_t i = ia + 1; i < ib; i++) s += piece_integral(r, side, i, r->dx);
+    return s + pb;
+}

@@ -76,6 +76,11 @@ static inline void road_eval(const Road *r, int side, double x, double *h, doubl
     *dh = b + t * (2.0 * c2 + t * 3.0 * c3);
 }
 
+/* Integral of track `side` over [a, b] (a <= b), m^2: the exact integral
+ * of the spline, 0 before the start and the last height past the end (as
+ * road_eval).  Cost grows with (b - a) / dx. */
+double road_integral(const Road *r, int side, double a, double b);
+
 /* Rebuild the spline of both tracks from h (after editing h). */
 int road_build_spline(Road *r);
 

@@ -18,28 +18,12 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
-#define N MODEL_NSTATE
 #define POLL_EVERY 100
 #define BLOWUP 1e6
 #define CHUNK_ALIGN ((size_t)2 << 20)
 #define MAX_WORK 1e9        /* samples per run */
 
 const char *const sim_method_names[SIM_NMETHODS] = { "rk4", "rkf45", "rkck", "rk8pd" };
-
-const char *const sim_columns[SIM_NCOL] = {
-    "t",
-    "F1L", "F1R", "F2L", "F2R", "F3L", "F3R", "F4L", "F4R", "F5L", "F5R",
-    "D1L", "D1R", "D2L", "D2R", "D3L", "D3R",
-    "z_c", "theta_c", "phi_c", "z_s", "theta_s", "phi_s", "z_1", "phi_1",
-    "z_2", "theta_2", "phi_2", "z_3", "theta_3", "phi_3"
-};
-
-int sim_column_index(const char *name)
-{
-    for (int i = 0; i < SIM_NCOL; i++)
-        if (strcmp(sim_columns[i], name) == 0) return i;
-    return -1;
-}
 
 void sim_options_default(SimOptions *o)
 {
@@ -56,6 +40,9 @@ void sim_options_default(SimOptions *o)
 
 void sim_result_free(SimResult *res)
 {
+    free(res->wheel);
+    res->wheel = res->axle = NULL;
+    res->susp = NULL;
     SimRecord *r = &res->rec;
     for (size_t i = 0; i < r->nchunks; i++) free(r->chunk[i]);
     free(r->chunk);
@@ -65,14 +52,16 @@ void sim_result_free(SimResult *res)
 /* per-run working state: everything the loop touches, on the caller's stack */
 typedef struct Run {
     const Model *m;
+    int n, ntyre, nsusp;       /* state size, tyres, suspension links */
     Metrics met;
     SimRecord *rec;
     int record;
     long nrhs;
 } Run;
 
-static int record_row(SimRecord *r, double t, const double *FT, const double *D, const double *y)
+static int record_row(SimRecord *r, const Run *run, double t, const double *FT, const double *D, const double *y)
 {
+    size_t ncol = (size_t)r->ncol;
     if (r->n == r->nchunks * SIM_CHUNK) {
         if (r->nchunks == r->cap) {
             size_t cap = r->cap ? 2 * r->cap : 16;
@@ -84,18 +73,18 @@ static int record_row(SimRecord *r, double t, const double *FT, const double *D,
         /* one chunk fits one 2 MiB huge page: page faults on first touch
          * otherwise cost as much as the integration (measured in a VM) */
         void *c = NULL;
-        if (posix_memalign(&c, CHUNK_ALIGN, (size_t)SIM_CHUNK * SIM_NCOL * sizeof(double)) != 0) return -1;
+        if (posix_memalign(&c, CHUNK_ALIGN, (size_t)SIM_CHUNK * ncol * sizeof(double)) != 0) return -1;
 #ifdef MADV_HUGEPAGE
         madvise(c, CHUNK_ALIGN, MADV_HUGEPAGE);
 #endif
         r->chunk[r->nchunks] = c;
         r->nchunks++;
     }
-    double *row = r->chunk[r->n / SIM_CHUNK] + (r->n % SIM_CHUNK) * SIM_NCOL;
+    double *row = r->chunk[r->n / SIM_CHUNK] + (r->n % SIM_CHUNK) * ncol;
     row[0] = t;
-    memcpy(row + 1, FT, MODEL_NWHEEL * sizeof(double));
-    memcpy(row + 1 + MODEL_NWHEEL, D, MODEL_NSUSP * sizeof(double));
-    memcpy(row + 1 + MODEL_NWHEEL + MODEL_NSUSP, y, MODEL_NDOF * sizeof(double));
+    memcpy(row + 1, FT, (size_t)run->ntyre * sizeof(double));
+    memcpy(row + 1 + run->ntyre, D, (size_t)run->nsusp * sizeof(double));
+    memcpy(row + 1 + run->ntyre + run->nsusp, y, (size_t)(run->n / 2) * sizeof(double));
     r->n++;
     return 0;
 }
@@ -103,24 +92,25 @@ static int record_row(SimRecord *r, double t, const double *FT, const double *D,
 static int take_sample(Run *run, double t, const double *FT, const double *D, const double *y)
 {
     metrics_add(&run->met, FT, D);
-    if (run->record && record_row(run->rec, t, FT, D, y) != 0) return SIM_ENOMEM;
+    if (run->record && record_row(run->rec, run, t, FT, D, y) != 0) return SIM_ENOMEM;
     return SIM_OK;
 }
 
 /* first bad coordinate of y, or -1 */
-static int bad_state(const double *y)
+static int bad_state(const double *y, int N)
 {
     for (int i = 0; i < N; i++)
         if (!(fabs(y[i]) <= BLOWUP)) return i;
     return -1;
 }
 
-static int blowup(int i, double t, const double *y, char *err, size_t errlen)
+static int blowup(const Vehicle *v, int i, double t, const double *y, char *err, size_t errlen)
 {
-    const char *name = model_coord_names[i % MODEL_NDOF];
+    char name[2 * VEH_NAMELEN];
+    vehicle_dof_name(v, i % v->ndof, name, sizeof name);
     snprintf(err, errlen, "numerical blow-up at t = %.6g s: %s%s is %g "
              "(try a smaller dt or an adaptive method)",
-             t, i >= MODEL_NDOF ? "the rate of " : "", name, y[i]);
+             t, i >= v->ndof ? "the rate of " : "", name, y[i]);
     return SIM_EBLOWUP;
 }
 
@@ -130,17 +120,23 @@ static int blowup(int i, double t, const double *y, char *err, size_t errlen)
 static void rk4_step_road(Run *run, double h, const double *y, const double *k1,
                           const ModelRoad *mid, const ModelRoad *end, double *out)
 {
-    double yt[N], k2[N], k3[N], k4[N];
+    const int N = run->n;
+    double yt[VEH_MAXSTATE], k2[VEH_MAXSTATE], k3[VEH_MAXSTATE], k4[VEH_MAXSTATE];
+    if (N <= 0 || N > VEH_MAXSTATE) return;     /* never: a vehicle has 2..VEH_MAXSTATE states */
     const Model *m = run->m;
     double h2 = 0.5 * h;
-    for (int i = 0; i < N; i++) yt[i] = y[i] + h2 * k1[i];
+    /* N is even (positions and rates): two at a time, no remainder loop */
+    for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h2 * k1[i]; yt[i + 1] = y[i + 1] + h2 * k1[i + 1]; }
     model_rhs_road(m, mid, yt, k2, NULL, NULL);
-    for (int i = 0; i < N; i++) yt[i] = y[i] + h2 * k2[i];
+    for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h2 * k2[i]; yt[i + 1] = y[i + 1] + h2 * k2[i + 1]; }
     model_rhs_road(m, mid, yt, k3, NULL, NULL);
-    for (int i = 0; i < N; i++) yt[i] = y[i] + h * k3[i];
+    for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h * k3[i]; yt[i + 1] = y[i + 1] + h * k3[i + 1]; }
     model_rhs_road(m, end, yt, k4, NULL, NULL);
     double h6 = h / 6.0;
-    for (int i = 0; i < N; i++) out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    for (int i = 0; i < N; i += 2) {
+        out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        out[i + 1] = y[i + 1] + h6 * (k1[i + 1] + 2.0 * (k2[i + 1] + k3[i + 1]) + k4[i + 1]);
+    }
     run->nrhs += 3;
 }
 
@@ -156,7 +152,8 @@ static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, Sim
                    char *err, size_t errlen)
 {
     const Model *m = run->m;
-    double y[N] = { 0 }, k1[N], yn[N], FT[MODEL_NWHEEL], D[MODEL_NSUSP];
+    const int N = run->n;
+    double y[VEH_MAXSTATE] = { 0 }, k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
     double t = 0.0, eps = 1e-9 * fmin(dt, out_dt);
     long k = 0;
     size_t j = j0;
@@ -171,7 +168,7 @@ static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, Sim
             int st;
             if (ts <= t + eps) st = take_sample(run, ts, FT, D, y);
             else {
-                double ya[N], dya[N], FTa[MODEL_NWHEEL], Da[MODEL_NSUSP];
+                double ya[VEH_MAXSTATE], dya[VEH_MAXSTATE], FTa[VEH_MAXTYRE], Da[VEH_MAXLINK];
                 rk4_step(run, t, ts - t, y, k1, ya);
                 model_rhs(m, ts, ya, dya, FTa, Da);
                 run->nrhs++;
@@ -188,14 +185,14 @@ static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, Sim
         model_road(m, t + 0.5 * dt, &mid);
         model_road(m, t + dt, end);
         rk4_step_road(run, dt, y, k1, &mid, end, yn);
-        memcpy(y, yn, sizeof y);
+        memcpy(y, yn, (size_t)N * sizeof y[0]);
         k++;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
         t = tn;
         res->steps++;
-        int bad = bad_state(y);
-        if (bad >= 0) return blowup(bad, t, y, err, errlen);
+        int bad = bad_state(y, N);
+        if (bad >= 0) return blowup(m->veh, bad, t, y, err, errlen);
         if (k % POLL_EVERY == 0 && vrsh_interrupted()) {
             snprintf(err, errlen, "interrupted at t = %.6g s", t);
             return SIM_EINTR;
@@ -222,13 +219,14 @@ static int run_adaptive(Run *run, int method, double h, double rtol, double atol
     const gsl_odeiv2_step_type *type = method == SIM_RKF45 ? gsl_odeiv2_step_rkf45
                                      : method == SIM_RKCK ? gsl_odeiv2_step_rkck
                                      : gsl_odeiv2_step_rk8pd;
+    const size_t N = (size_t)run->n;
     gsl_odeiv2_system sys = { gsl_rhs, NULL, N, run };
     gsl_odeiv2_step *s = gsl_odeiv2_step_alloc(type, N);
     gsl_odeiv2_control *c = gsl_odeiv2_control_y_new(atol, rtol);
     gsl_odeiv2_evolve *e = gsl_odeiv2_evolve_alloc(N);
     int st = SIM_OK;
     if (!s || !c || !e) { snprintf(err, errlen, "out of memory for the stepper"); st = SIM_ENOMEM; goto done; }
-    double y[N] = { 0 }, dy[N], FT[MODEL_NWHEEL], D[MODEL_NSUSP], t = 0.0;
+    double y[VEH_MAXSTATE] = { 0 }, dy[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK], t = 0.0;
     for (size_t j = j0; j <= j1; j++) {
         double ts = (double)j * out_dt;
         while (t < ts) {
@@ -243,8 +241,8 @@ static int run_adaptive(Run *run, int method, double h, double rtol, double atol
                 goto done;
             }
             res->steps++;
-            int bad = bad_state(y);
-            if (bad >= 0) { st = blowup(bad, t, y, err, errlen); goto done; }
+            int bad = bad_state(y, run->n);
+            if (bad >= 0) { st = blowup(run->m->veh, bad, t, y, err, errlen); goto done; }
             if (res->steps % POLL_EVERY == 0 && vrsh_interrupted()) {
                 snprintf(err, errlen, "interrupted at t = %.6g s", t);
                 st = SIM_EINTR;
@@ -272,12 +270,12 @@ static int invalid(char *err, size_t errlen, const char *opt, const char *rule, 
     return SIM_EINVAL;
 }
 
-int sim_run(const Truck *t, const Road *r, const SimOptions *o, SimResult *res,
+int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *res,
             char *err, size_t errlen)
 {
     memset(res, 0, sizeof *res);
     Model m;
-    if (model_init(&m, t, r, o->speed, err, errlen) != 0) return SIM_EINVAL;
+    model_init(&m, veh, r, o->speed);
     double v = o->speed;
     if (!(v > 0.0) || !isfinite(v)) return invalid(err, errlen, "speed", "> 0 m/s", v);
     if (o->method < 0 || o->method >= SIM_NMETHODS) {
@@ -292,10 +290,10 @@ int sim_run(const Truck *t, const Road *r, const SimOptions *o, SimResult *res,
         if (!(o->rtol > 0.0 && o->rtol < 1.0)) return invalid(err, errlen, "rtol", "in (0, 1)", o->rtol);
         if (!(o->atol >= 0.0) || !isfinite(o->atol)) return invalid(err, errlen, "atol", ">= 0", o->atol);
     }
-    double d5 = m.d[4];
+    double d5 = veh->xlast - veh->x0;
     if (r && road_length(r) < d5) {
-        snprintf(err, errlen, "the road (%g m) is shorter than the truck (%g m from axle 1 to axle 5)",
-                 road_length(r), d5);
+        snprintf(err, errlen, "the road (%g m) is shorter than the truck (%g m from the front-most to the "
+                 "rear-most tyre)", road_length(r), d5);
         return SIM_EINVAL;
     }
     double tend;
@@ -332,12 +330,14 @@ int sim_run(const Truck *t, const Road *r, const SimOptions *o, SimResult *res,
      * refuse such steps (stability.c: 0.2 ms for a new truck, then cached) */
     if (o->method == SIM_RK4 && !o->unchecked_dt) {
         Stability sb;
-        if (stability_rk4(&m, &sb, err, errlen) != 0) return SIM_EINVAL;
+        if (stability_rk4(veh, &sb, err, errlen) != 0) return SIM_EINVAL;
         if (dt > sb.dt_max) {
+            char coord[2 * VEH_NAMELEN];
+            vehicle_dof_name(veh, sb.dof, coord, sizeof coord);
             snprintf(err, errlen, "option 'dt' must be <= %.4g s for rk4 with this truck (got %g): "
                      "its fastest mode (%s, eigenvalue %.5g 1/s, the smoothed friction at rest) is "
                      "unstable past that step; use a smaller dt or an adaptive method",
-                     sb.dt_max, dt, sb.coord, sb.lambda_re);
+                     sb.dt_max, dt, coord, sb.lambda_re);
             return SIM_EINVAL;
         }
     }
@@ -353,7 +353,8 @@ int sim_run(const Truck *t, const Road *r, const SimOptions *o, SimResult *res,
         snprintf(err, errlen, "option 'out_dt' is too small for this run: over 1e9 samples (got %g)", o->out_dt);
         return SIM_EINVAL;
     }
-    double need = (jf1 - jf0 + 1) * (double)(SIM_NCOL * sizeof(double));
+    int ncol = vehicle_ncol(veh);
+    double need = (jf1 - jf0 + 1) * (double)((size_t)ncol * sizeof(double));
     double mem = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
     if (o->record && mem > 0 && need > 0.5 * mem) {
         snprintf(err, errlen, "the record would need %.3g GB (%.0f samples), more than half of the "
@@ -362,11 +363,22 @@ int sim_run(const Truck *t, const Road *r, const SimOptions *o, SimResult *res,
     }
     size_t j0 = (size_t)jf0, j1 = (size_t)jf1;
 
-    Run run = { &m, { 0 }, &res->rec, o->record, 0 };
-    if (metrics_init(&run.met, m.FS, m.fd) != 0) {
+    Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0 };
+    res->rec.ncol = ncol;
+    res->veh = veh;
+    res->nwheel = veh->ntyre;
+    res->naxle = veh->naxle;
+    res->nsusp = veh->nsusp;
+    /* one block: wheels, axles, then the suspension entries */
+    size_t nfs = (size_t)(veh->ntyre + veh->naxle);
+    res->wheel = calloc(nfs * sizeof(ForceStats) + (size_t)veh->nsusp * sizeof(SuspStats) + 1, 1);
+    if (!res->wheel || metrics_init(&run.met, veh) != 0) {
+        sim_result_free(res);
         snprintf(err, errlen, "out of memory for the statistics");
         return SIM_ENOMEM;
     }
+    res->axle = res->wheel + veh->ntyre;
+    res->susp = (SuspStats *)(void *)(res->wheel + nfs);
     int st = o->method == SIM_RK4
         ? run_rk4(&run, dt, o->out_dt, j0, j1, res, err, errlen)
         : run_adaptive(&run, o->method, dt, o->rtol, o->atol, o->out_dt, j0, j1, res, err, errlen);

@@ -8,7 +8,7 @@
 #include "metrics.h"
 #include "model.h"
 #include "road.h"
-#include "truck.h"
+#include "vehicle.h"
 
 enum { SIM_RK4, SIM_RKF45, SIM_RKCK, SIM_RK8PD, SIM_NMETHODS };
 extern const char *const sim_method_names[SIM_NMETHODS];   /* "rk4", "rkf45", ... */
@@ -25,7 +25,7 @@ enum {
 
 typedef struct SimOptions {
     double speed;      /* m/s, > 0 (required) */
-    double warmup;     /* s, NaN: d5/v + 2 s */
+    double warmup;     /* s, NaN: (x_last - x0)/v + 2 s */
     double duration;   /* s, whole run from t = 0; NaN: from distance or the road end */
     double distance;   /* m, front axle travel for the whole run; NaN: see duration */
     int method;        /* SIM_RK4 (fixed step) or an adaptive GSL stepper */
@@ -40,26 +40,28 @@ typedef struct SimOptions {
  * dt NaN, rtol 1e-6, atol 1e-9, out_dt 1e-3, record 1. */
 void sim_options_default(SimOptions *o);
 
-/* The record: one row per sample, SIM_NCOL columns named sim_columns:
- * t, F1L..F5R (N), D1L..D3R (suspension compression, m), the 14 coordinates
- * (m, rad).  Rows live in chunks of SIM_CHUNK so growth never copies. */
-enum { SIM_NCOL = 1 + MODEL_NWHEEL + MODEL_NSUSP + MODEL_NDOF, SIM_CHUNK = 8192 };   /* 8192 rows of 31 doubles: < 2 MiB */
-extern const char *const sim_columns[SIM_NCOL];
+/* The record: one row per sample of ncol = vehicle_ncol() columns (named
+ * by vehicle_column): t, the tyre forces (N), the suspension compressions
+ * (m), the coordinates (m, rad).  Rows live in chunks of SIM_CHUNK so growth
+ * never copies. */
+enum { SIM_CHUNK = 8192 };
 typedef struct SimRecord {
     size_t n;               /* rows */
+    int ncol;
     size_t nchunks, cap;    /* chunks in use / allocated slots */
-    double **chunk;         /* chunk[i]: SIM_CHUNK rows of SIM_NCOL */
+    double **chunk;         /* chunk[i]: SIM_CHUNK rows of ncol */
 } SimRecord;
 static inline double sim_record_get(const SimRecord *r, size_t row, int col)
 {
-    return r->chunk[row / SIM_CHUNK][(row % SIM_CHUNK) * SIM_NCOL + (size_t)col];
+    return r->chunk[row / SIM_CHUNK][(row % SIM_CHUNK) * (size_t)r->ncol + (size_t)col];
 }
-int sim_column_index(const char *name);   /* -1 when unknown */
 
 typedef struct SimResult {
-    ForceStats wheel[MODEL_NWHEEL];   /* 1L 1R ... 5R */
-    ForceStats axle[5];               /* on F_aL + F_aR */
-    SuspStats susp[MODEL_NSUSP];      /* 1L 1R 2L 2R 3L 3R */
+    const Vehicle *veh;               /* as run (not owned: the caller keeps it alive) */
+    int nwheel, naxle, nsusp;
+    ForceStats *wheel;                /* per tyre, description order */
+    ForceStats *axle;                 /* per axle number, on the sum of its tyres */
+    SuspStats *susp;                  /* per suspension link (bump stop or fd) */
     double speed;                     /* m/s */
     double warmup;                    /* s */
     double duration;                  /* s, end of the run */
@@ -72,12 +74,12 @@ typedef struct SimResult {
     SimRecord rec;                    /* empty unless options.record */
 } SimResult;
 
-/* Run truck t on road r (NULL: flat, then duration or distance is needed).
+/* Run vehicle v on road r (NULL: flat, then duration or distance is needed).
  * res is overwritten; on any status but SIM_OK it holds no record and err
  * has a message without a function prefix, e.g. "option 'dt' must be > 0 s
- * (got -1)" or "numerical blow-up at t = 1.234 s: theta_2 is nan".
+ * (got -1)" or "numerical blow-up at t = 1.234 s: bogie2.theta is nan".
  * The caller frees the record with sim_result_free. */
-int sim_run(const Truck *t, const Road *r, const SimOptions *o, SimResult *res,
+int sim_run(const Vehicle *v, const Road *r, const SimOptions *o, SimResult *res,
             char *err, size_t errlen);
 void sim_result_free(SimResult *res);
 

@@ -6,7 +6,7 @@
  * friction ever gets).  For each eigenvalue l of J, RK4 is stable for the
  * steps h with |R(h l)| <= 1, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24; the limit
  * along the ray of l is found by bisection (2.785/|l| for a real l).
- * About 0.2 ms per truck, remembered for the last 16 trucks. */
+ * About 0.2 ms for the paper's truck, remembered in the Vehicle. */
 #include "stability.h"
 #include <complex.h>
 #include <pthread.h>
@@ -44,44 +44,46 @@ static double ray_limit(double complex l)
     return lo;
 }
 
-static int compute(const Model *m, Stability *s, char *err, size_t errlen)
+static int compute(const Vehicle *v, Stability *s, char *err, size_t errlen)
 {
-    enum { N = MODEL_NSTATE };
-    Model flat = *m;
-    flat.road = NULL;
+    const int N = v->nstate, nd = v->ndof;
+    Model flat;
+    model_init(&flat, v, NULL, 1.0);
     ModelRoad in;
     memset(&in, 0, sizeof in);
-    gsl_matrix *J = gsl_matrix_alloc(N, N);
-    gsl_vector_complex *ev = gsl_vector_complex_alloc(N);
-    gsl_matrix_complex *evec = gsl_matrix_complex_alloc(N, N);
-    gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc(N);
+    gsl_matrix *J = gsl_matrix_alloc((size_t)N, (size_t)N);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)N);
+    gsl_matrix_complex *evec = gsl_matrix_complex_alloc((size_t)N, (size_t)N);
+    gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc((size_t)N);
     int rc = -1;
     if (!J || !ev || !evec || !w) { snprintf(err, errlen, "out of memory"); goto done; }
-    double y[N] = { 0 }, fp[N], fm[N];
+    double y[VEH_MAXSTATE] = { 0 }, fp[VEH_MAXSTATE], fm[VEH_MAXSTATE];
+    /* steps well inside the smooth region: 1e-7 m (rad, m/s) against
+     * fd ~ 0.06 m, and far below the smallest vmu for the rates */
+    double vmin = v->desc.vmu;
+    for (int e = 0; e < v->nlink; e++) vmin = fmin(vmin, 1.0 / v->linv_vmu[e]);
+    double h = 1e-7 * fmin(1.0, vmin / 0.01);
     for (int j = 0; j < N; j++) {
-        /* steps well inside the smooth region: 1e-7 m (rad, m/s) against
-         * fd ~ 0.06 m, and far below vmu for the rates */
-        double h = 1e-7 * fmin(1.0, m->p.vmu / 0.01);
         y[j] = h;  model_rhs_road(&flat, &in, y, fp, NULL, NULL);
         y[j] = -h; model_rhs_road(&flat, &in, y, fm, NULL, NULL);
         y[j] = 0.0;
-        for (int i = 0; i < N; i++) gsl_matrix_set(J, i, j, (fp[i] - fm[i]) / (2.0 * h));
+        for (int i = 0; i < N; i++) gsl_matrix_set(J, (size_t)i, (size_t)j, (fp[i] - fm[i]) / (2.0 * h));
     }
     if (gsl_eigen_nonsymmv(J, ev, evec, w) != GSL_SUCCESS) {
-        snprintf(err, errlen, "the eigenvalues of the linearised truck did not converge");
+        snprintf(err, errlen, "the eigenvalues of the linearised vehicle did not converge");
         goto done;
     }
-    s->dt_max = INFINITY; s->lambda_re = 0; s->lambda_im = 0; s->coord = model_coord_names[0];
+    s->dt_max = INFINITY; s->lambda_re = 0; s->lambda_im = 0; s->dof = 0;
     for (int k = 0; k < N; k++) {
-        gsl_complex e = gsl_vector_complex_get(ev, k);
+        gsl_complex e = gsl_vector_complex_get(ev, (size_t)k);
         double complex l = GSL_REAL(e) + I * GSL_IMAG(e);
-        double h = ray_limit(l);
-        if (h < s->dt_max) {
-            s->dt_max = h; s->lambda_re = creal(l); s->lambda_im = cimag(l);
+        double hk = ray_limit(l);
+        if (hk < s->dt_max) {
+            s->dt_max = hk; s->lambda_re = creal(l); s->lambda_im = cimag(l);
             double best = -1;
-            for (int i = 0; i < MODEL_NDOF; i++) {   /* the displacement with the largest part */
-                double a = gsl_complex_abs(gsl_matrix_complex_get(evec, i, k)) / sqrt(m->inv_mass[i]);
-                if (a > best) { best = a; s->coord = model_coord_names[i]; }
+            for (int i = 0; i < nd; i++) {   /* the displacement with the largest part */
+                double a = gsl_complex_abs(gsl_matrix_complex_get(evec, (size_t)i, (size_t)k)) / sqrt(v->inv_mass[i]);
+                if (a > best) { best = a; s->dof = i; }
             }
         }
     }
@@ -94,30 +96,23 @@ done:
     return rc;
 }
 
-/* The limit depends on the truck only (the linearisation is at rest on a flat
- * road), and a batch runs the same few trucks many times: the last results
- * are kept, keyed by the whole Truck (plain doubles, so memcmp is exact), in a
- * small table under a mutex, so sim_run stays safe to call from any thread. */
-enum { CACHE = 16 };
-static pthread_mutex_t cache_lock = PTHREAD_MUTEX_INITIALIZER;
-static struct { int used; Truck t; Stability s; } cache[CACHE];
-static int cache_next;
-
-int stability_rk4(const Model *m, Stability *s, char *err, size_t errlen)
+/* The limit depends on the vehicle only (the linearisation is at rest on a
+ * flat road), and a batch runs the same vehicle many times: it is computed
+ * on first use and kept in the Vehicle, under its lock, so sim_run stays
+ * safe to call from any thread. */
+int stability_rk4(const Vehicle *v, Stability *s, char *err, size_t errlen)
 {
-    pthread_mutex_lock(&cache_lock);
-    for (int i = 0; i < CACHE; i++)
-        if (cache[i].used && memcmp(&cache[i].t, &m->p, sizeof m->p) == 0) {
-            *s = cache[i].s;
-            pthread_mutex_unlock(&cache_lock);
-            return 0;
-        }
-    pthread_mutex_unlock(&cache_lock);
-    if (compute(m, s, err, errlen) != 0) return -1;
-    pthread_mutex_lock(&cache_lock);
-    int k = cache_next;
-    cache_next = (cache_next + 1) % CACHE;
-    cache[k].used = 1; cache[k].t = m->p; cache[k].s = *s;
-    pthread_mutex_unlock(&cache_lock);
-    return 0;
+    Vehicle *mv = (Vehicle *)v;     /* only the cache fields change */
+    pthread_mutex_lock(&mv->lock);
+    int rc = 0;
+    if (mv->stab_state == 0) {
+        rc = compute(v, &mv->stab, err, errlen);
+        mv->stab_state = rc == 0 ? 1 : -1;
+    } else if (mv->stab_state < 0) {
+        snprintf(err, errlen, "the eigenvalues of the linearised vehicle did not converge");
+        rc = -1;
+    }
+    if (rc == 0) *s = mv->stab;
+    pthread_mutex_unlock(&mv->lock);
+    return rc;
 }

@@ -7,66 +7,66 @@
 #include <stdio.h>
 #include <string.h>
 
-#define P(n, v, u, m, r) { #n, offsetof(Truck, n), v, u, m, r }
+#define P(n, v, u, m, r, s) { #n, offsetof(Truck, n), v, u, m, r, s }
 #define POS TRUCK_POSITIVE
 #define NNG TRUCK_NONNEG
 const TruckParam truck_params[] = {
-    P(M1, 4871, "kg", "tractor sprung mass", POS),
-    P(M2, 27542, "kg", "semitrailer sprung mass", POS),
-    P(mA1, 584, "kg", "front axle mass", POS),
-    P(mA2, 1554, "kg", "drive tandem bogie mass (both axles)", POS),
-    P(mA3, 1314, "kg", "trailer tandem bogie mass (both axles)", POS),
-    P(K1, 1.1310e5, "N/m", "front suspension stiffness per side", POS),
-    P(C1, 1.2770e4, "N s/m", "front suspension damping per side", NNG),
-    P(K2, 8.9315e5, "N/m", "drive suspension stiffness per side", POS),
-    P(C2, 2.5539e4, "N s/m", "drive suspension damping per side", NNG),
-    P(K3, 7.8807e5, "N/m", "trailer suspension stiffness per side", POS),
-    P(C3, 3.3098e4, "N s/m", "trailer suspension damping per side", NNG),
-    P(KT1, 8.9665e5, "N/m", "front tyre stiffness per side", POS),
-    P(KT2, 1.7933e6, "N/m", "axle 2 tyre stiffness per side", POS),
-    P(KT3, 1.7933e6, "N/m", "axle 3 tyre stiffness per side", POS),
-    P(KT4, 1.7933e6, "N/m", "axle 4 tyre stiffness per side", POS),
-    P(KT5, 1.7933e6, "N/m", "axle 5 tyre stiffness per side", POS),
-    P(CT1, 1.105e3, "N s/m", "front tyre damping per side", NNG),
-    P(CT2, 2.414e3, "N s/m", "axle 2 tyre damping per side", NNG),
-    P(CT3, 2.414e3, "N s/m", "axle 3 tyre damping per side", NNG),
-    P(CT4, 2.414e3, "N s/m", "axle 4 tyre damping per side", NNG),
-    P(CT5, 2.414e3, "N s/m", "axle 5 tyre damping per side", NNG),
-    P(mu1, 0.05, "-", "front leaf-spring friction coefficient", NNG),
-    P(mu2, 0.06, "-", "drive suspension friction coefficient", NNG),
-    P(mu3, 0.06, "-", "trailer suspension friction coefficient", NNG),
-    P(l1, 0.847, "m", "tractor CG to front axle", POS),
-    P(l2, 3.356, "m", "tractor CG to drive bogie pivot", POS),
-    P(l3, 0.661, "m", "drive pivot to axle 2", POS),
-    P(l4, 0.661, "m", "drive pivot to axle 3", POS),
-    P(l6, 4.862, "m", "trailer CG to trailer bogie pivot", POS),
-    P(l7, 0.661, "m", "trailer pivot to axle 4", POS),
-    P(l8, 0.661, "m", "trailer pivot to axle 5", POS),
-    P(l9, 5.057, "m", "kingpin to trailer CG", POS),
-    P(l10, 3.121, "m", "kingpin to tractor CG", POS),
-    P(b1, 1.1, "m", "half-track, front axle", POS),
-    P(b2, 1.1, "m", "half-track, drive group", POS),
-    P(b3, 1.1, "m", "half-track, trailer group", POS),
-    P(Icy, 2.0e4, "kg m^2", "tractor pitch inertia", POS),
-    P(Icx, 3.0e3, "kg m^2", "tractor roll inertia", POS),
-    P(Isy, 4.0e5, "kg m^2", "semitrailer pitch inertia", POS),
-    P(Isx, 3.0e4, "kg m^2", "semitrailer roll inertia", POS),
-    P(I1x, 350, "kg m^2", "front axle roll inertia", POS),
-    P(I2y, 700, "kg m^2", "drive bogie pitch inertia", POS),
-    P(I2x, 900, "kg m^2", "drive bogie roll inertia", POS),
-    P(I3y, 600, "kg m^2", "trailer bogie pitch inertia", POS),
-    P(I3x, 750, "kg m^2", "trailer bogie roll inertia", POS),
-    P(fd1, 0.08, "m", "front jounce clearance", NNG),
-    P(fd2, 0.06, "m", "drive jounce clearance", NNG),
-    P(fd3, 0.06, "m", "trailer jounce clearance", NNG),
-    P(Kbs1, 1.1310e6, "N/m", "front bump-stop extra stiffness per side", POS),
-    P(Kbs2, 8.9315e6, "N/m", "drive bump-stop extra stiffness per side", POS),
-    P(Kbs3, 7.8807e6, "N/m", "trailer bump-stop extra stiffness per side", POS),
-    P(Kk, 1.0e7, "N/m", "fifth-wheel vertical stiffness per side", POS),
-    P(Ck, 5.0e4, "N s/m", "fifth-wheel damping per side", NNG),
-    P(bk, 0.5, "m", "fifth-wheel half-width", POS),
-    P(vmu, 0.01, "m/s", "friction smoothing velocity", POS),
-    P(g, 9.81, "m/s^2", "gravity", POS),
+    P(M1, 4871, "kg", "tractor sprung mass", POS, "Tab. 1"),
+    P(M2, 27542, "kg", "semitrailer sprung mass", POS, "Tab. 1"),
+    P(mA1, 584, "kg", "front axle mass", POS, "Tab. 1"),
+    P(mA2, 1554, "kg", "drive tandem bogie mass (both axles)", POS, "Tab. 1"),
+    P(mA3, 1314, "kg", "trailer tandem bogie mass (both axles)", POS, "Tab. 1"),
+    P(K1, 1.1310e5, "N/m", "front suspension stiffness per side", POS, "Tab. 1"),
+    P(C1, 1.2770e4, "N s/m", "front suspension damping per side", NNG, "Tab. 1"),
+    P(K2, 8.9315e5, "N/m", "drive suspension stiffness per side", POS, "Tab. 1"),
+    P(C2, 2.5539e4, "N s/m", "drive suspension damping per side", NNG, "Tab. 1"),
+    P(K3, 7.8807e5, "N/m", "trailer suspension stiffness per side", POS, "Tab. 1"),
+    P(C3, 3.3098e4, "N s/m", "trailer suspension damping per side", NNG, "Tab. 1"),
+    P(KT1, 8.9665e5, "N/m", "front tyre stiffness per side", POS, "Tab. 1"),
+    P(KT2, 1.7933e6, "N/m", "axle 2 tyre stiffness per side", POS, "Tab. 1"),
+    P(KT3, 1.7933e6, "N/m", "axle 3 tyre stiffness per side", POS, "Tab. 1"),
+    P(KT4, 1.7933e6, "N/m", "axle 4 tyre stiffness per side", POS, "Tab. 1"),
+    P(KT5, 1.7933e6, "N/m", "axle 5 tyre stiffness per side", POS, "Tab. 1"),
+    P(CT1, 1.105e3, "N s/m", "front tyre damping per side", NNG, "Tab. 1"),
+    P(CT2, 2.414e3, "N s/m", "axle 2 tyre damping per side", NNG, "Tab. 1"),
+    P(CT3, 2.414e3, "N s/m", "axle 3 tyre damping per side", NNG, "Tab. 1"),
+    P(CT4, 2.414e3, "N s/m", "axle 4 tyre damping per side", NNG, "Tab. 1"),
+    P(CT5, 2.414e3, "N s/m", "axle 5 tyre damping per side", NNG, "Tab. 1"),
+    P(mu1, 0.05, "-", "front leaf-spring friction coefficient", NNG, "Tab. 1"),
+    P(mu2, 0.06, "-", "drive suspension friction coefficient", NNG, "Tab. 1"),
+    P(mu3, 0.06, "-", "trailer suspension friction coefficient", NNG, "Tab. 1"),
+    P(l1, 0.847, "m", "tractor CG to front axle", POS, "Tab. 1"),
+    P(l2, 3.356, "m", "tractor CG to drive bogie pivot", POS, "Tab. 1"),
+    P(l3, 0.661, "m", "drive pivot to axle 2", POS, "Tab. 1"),
+    P(l4, 0.661, "m", "drive pivot to axle 3", POS, "Tab. 1"),
+    P(l6, 4.862, "m", "trailer CG to trailer bogie pivot", POS, "Tab. 1"),
+    P(l7, 0.661, "m", "trailer pivot to axle 4", POS, "Tab. 1"),
+    P(l8, 0.661, "m", "trailer pivot to axle 5", POS, "Tab. 1"),
+    P(l9, 5.057, "m", "kingpin to trailer CG", POS, "Tab. 1"),
+    P(l10, 3.121, "m", "kingpin to tractor CG", POS, "Tab. 1"),
+    P(b1, 1.1, "m", "half-track, front axle", POS, "Tab. 1"),
+    P(b2, 1.1, "m", "half-track, drive group", POS, "assumed"),
+    P(b3, 1.1, "m", "half-track, trailer group", POS, "assumed"),
+    P(Icy, 2.0e4, "kg m^2", "tractor pitch inertia", POS, "assumed"),
+    P(Icx, 3.0e3, "kg m^2", "tractor roll inertia", POS, "assumed"),
+    P(Isy, 4.0e5, "kg m^2", "semitrailer pitch inertia", POS, "assumed"),
+    P(Isx, 3.0e4, "kg m^2", "semitrailer roll inertia", POS, "assumed"),
+    P(I1x, 350, "kg m^2", "front axle roll inertia", POS, "assumed"),
+    P(I2y, 700, "kg m^2", "drive bogie pitch inertia", POS, "assumed"),
+    P(I2x, 900, "kg m^2", "drive bogie roll inertia", POS, "assumed"),
+    P(I3y, 600, "kg m^2", "trailer bogie pitch inertia", POS, "assumed"),
+    P(I3x, 750, "kg m^2", "trailer bogie roll inertia", POS, "assumed"),
+    P(fd1, 0.08, "m", "front jounce clearance", NNG, "assumed"),
+    P(fd2, 0.06, "m", "drive jounce clearance", NNG, "assumed"),
+    P(fd3, 0.06, "m", "trailer jounce clearance", NNG, "assumed"),
+    P(Kbs1, 1.1310e6, "N/m", "front bump-stop extra stiffness per side", POS, "assumed"),
+    P(Kbs2, 8.9315e6, "N/m", "drive bump-stop extra stiffness per side", POS, "assumed"),
+    P(Kbs3, 7.8807e6, "N/m", "trailer bump-stop extra stiffness per side", POS, "assumed"),
+    P(Kk, 1.0e7, "N/m", "fifth-wheel vertical stiffness per side", POS, "assumed"),
+    P(Ck, 5.0e4, "N s/m", "fifth-wheel damping per side", NNG, "assumed"),
+    P(bk, 0.5, "m", "fifth-wheel half-width", POS, "assumed"),
+    P(vmu, 0.01, "m/s", "friction smoothing velocity", POS, "assumed"),
+    P(g, 9.81, "m/s^2", "gravity", POS, "-"),
 };
 const int truck_nparams = (int)(sizeof truck_params / sizeof truck_params[0]);
 
@@ -189,47 +189,69 @@ int truck_scale(Truck *t, const char *family, double f)
     return 0;
 }
 
-/* case-insensitive Levenshtein distance of two short names */
-static int edit_distance(const char *a, const char *b)
+static void body(VehDesc *d, const char *name, double mass, double Iy, double Ix, double x)
 {
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 63) la = 63;
-    if (lb > 63) lb = 63;
-    int row[64];
-    for (size_t j = 0; j <= lb; j++) row[j] = (int)j;
-    for (size_t i = 1; i <= la; i++) {
-        int diag = row[0];
-        row[0] = (int)i;
-        for (size_t j = 1; j <= lb; j++) {
-            int up = row[j];
-            int cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-            int best = diag + cost;
-            if (up + 1 < best) best = up + 1;
-            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-            row[j] = best;
-            diag = up;
-        }
-    }
-    return row[lb];
+    VehBody *b = &d->body[d->nbody++];
+    snprintf(b->name, sizeof b->name, "%s", name);
+    b->mass = mass; b->Iy = Iy; b->Ix = Ix; b->x = x;
 }
 
-int names_closest(const char *name, const void *base, size_t stride, int n, int max,
-                  char *buf, size_t len)
+static VehLink *link_pair(VehDesc *d, const char *g, const char *upper, const char *lower, double x, double b,
+                          double k, double c)
 {
-    int limit = (int)strlen(name) / 2;
-    if (limit < 2) limit = 2;
-    int found = 0;
-    size_t used = 0;
-    if (len) buf[0] = '\0';
-    /* best first: every candidate at distance 0, then 1, ... up to limit */
-    for (int d = 0; d <= limit && found < max; d++)
-        for (int i = 0; i < n && found < max; i++) {
-            const char *c = *(const char *const *)((const char *)base + (size_t)i * stride);
-            if (edit_distance(name, c) != d) continue;
-            int w = snprintf(buf + used, used < len ? len - used : 0, "%s%s", found ? ", " : "", c);
-            if (w > 0) used += (size_t)w;
-            found++;
-        }
-    if (used >= len && len) buf[len - 1] = '\0';
-    return found;
+    for (int s = 0; s < 2; s++) {
+        VehLink *l = &d->link[d->nlink++];
+        vehdesc_link_default(l);
+        snprintf(l->name, sizeof l->name, "%s%c", g, s ? 'R' : 'L');
+        snprintf(l->upper, sizeof l->upper, "%s", upper);
+        snprintf(l->lower, sizeof l->lower, "%s", lower);
+        l->x = x; l->y = s ? -b : b; l->k = k; l->c = c;
+    }
+    return &d->link[d->nlink - 2];
+}
+
+static void suspension(VehDesc *d, const char *g, const char *upper, const char *lower, double x, double b,
+                       double k, double c, double mu, double fd, double kbs)
+{
+    VehLink *l = link_pair(d, g, upper, lower, x, b, k, c);
+    for (int s = 0; s < 2; s++) { l[s].mu = mu; l[s].fd = fd; l[s].kbs = kbs; }
+}
+
+static void tyre_pair(VehDesc *d, int axle, const char *body_name, double x, double b, double k, double c)
+{
+    for (int s = 0; s < 2; s++) {
+        VehTyre *t = &d->tyre[d->ntyre++];
+        vehdesc_tyre_default(t);
+        snprintf(t->name, sizeof t->name, "%d%c", axle, s ? 'R' : 'L');
+        snprintf(t->body, sizeof t->body, "%s", body_name);
+        t->x = x; t->y = s ? -b : b; t->k = k; t->c = c;
+        t->track = s ? 1 : 0;
+        t->axle = axle;
+    }
+}
+
+void truck_describe(const Truck *t, VehDesc *d)
+{
+    vehdesc_init(d);
+    snprintf(d->name, sizeof d->name, "quynh2011");
+    d->g = t->g;
+    d->vmu = t->vmu;
+    d->fd_zero_ok = 1;
+    /* reference point: the front axle; x rearward */
+    double xc = t->l1, xk = t->l1 + t->l10, xs = xk + t->l9;
+    double x2 = t->l1 + t->l2, x3 = xs + t->l6;
+    body(d, "tractor", t->M1, t->Icy, t->Icx, xc);
+    body(d, "trailer", t->M2, t->Isy, t->Isx, xs);
+    body(d, "axle1", t->mA1, NAN, t->I1x, 0.0);
+    body(d, "bogie2", t->mA2, t->I2y, t->I2x, x2);
+    body(d, "bogie3", t->mA3, t->I3y, t->I3x, x3);
+    suspension(d, "1", "tractor", "axle1", 0.0, t->b1, t->K1, t->C1, t->mu1, t->fd1, t->Kbs1);
+    suspension(d, "2", "tractor", "bogie2", x2, t->b2, t->K2, t->C2, t->mu2, t->fd2, t->Kbs2);
+    suspension(d, "3", "trailer", "bogie3", x3, t->b3, t->K3, t->C3, t->mu3, t->fd3, t->Kbs3);
+    link_pair(d, "k", "trailer", "tractor", xk, t->bk, t->Kk, t->Ck);
+    tyre_pair(d, 1, "axle1", 0.0, t->b1, t->KT1, t->CT1);
+    tyre_pair(d, 2, "bogie2", x2 - t->l3, t->b2, t->KT2, t->CT2);
+    tyre_pair(d, 3, "bogie2", x2 + t->l4, t->b2, t->KT3, t->CT3);
+    tyre_pair(d, 4, "bogie3", x3 - t->l7, t->b3, t->KT4, t->CT4);
+    tyre_pair(d, 5, "bogie3", x3 + t->l8, t->b3, t->KT5, t->CT5);
 }

@@ -4,6 +4,8 @@
 #ifndef VRSH_TRUCK_H
 #define VRSH_TRUCK_H
 #include <stddef.h>
+#include "names.h"
+#include "vehicle.h"
 
 typedef struct Truck {
     double M1, M2, mA1, mA2, mA3;             /* masses, kg */
@@ -33,6 +35,7 @@ typedef struct TruckParam {
     const char *unit;
     const char *meaning;
     int rule;             /* TRUCK_POSITIVE or TRUCK_NONNEG */
+    const char *source;   /* "Tab. 1" of the paper, "assumed" or "-" */
 } TruckParam;
 
 extern const TruckParam truck_params[];
@@ -70,6 +73,17 @@ int truck_static(const Truck *t, TruckStatic *s, char *err, size_t errlen);
 /* Every parameter and the static loads; 0 or -1 with a message. */
 int truck_validate(const Truck *t, char *err, size_t errlen);
 
+/* The truck as a vehicle description (vrsh-model(7), THE PAPER'S TRUCK):
+ * bodies tractor, trailer, axle1, bogie2, bogie3 (14 DOFs in the paper's
+ * order), links 1L 1R 2L 2R 3L 3R kL kR, tyres 1L 1R ... 5R. */
+void truck_describe(const Truck *t, VehDesc *d);
+/* The paper truck's layout, for C code that indexes its DOFs and elements. */
+enum {
+    Q_ZC, Q_THC, Q_PHC, Q_ZS, Q_THS, Q_PHS, Q_Z1, Q_PH1,
+    Q_Z2, Q_TH2, Q_PH2, Q_Z3, Q_TH3, Q_PH3,
+    PAPER_NDOF = 14, PAPER_NSTATE = 28, PAPER_NWHEEL = 10, PAPER_NAXLE = 5, PAPER_NSUSP = 6
+};
+
 /* Distances of axles 1..5 behind the front axle, m (MODEL.md §6). */
 void truck_distances(const Truck *t, double d[5]);
 
@@ -79,14 +93,5 @@ void truck_distances(const Truck *t, double d[5]);
 int truck_scale(Truck *t, const char *family, double f);
 extern const char *const truck_families[];
 extern const int truck_nfamilies;
-
-/* "did you mean": up to max names closest to name (case-insensitive edit
- * distance) among n candidates, joined by ", " into buf; returns how many
- * (0 leaves buf "").  Candidate i is the const char * at
- * (char *)base + i * stride, so both a plain array of names
- * (stride sizeof(char *)) and an array of structs whose first member is the
- * name (truck_params, stride sizeof(TruckParam)) work. */
-int names_closest(const char *name, const void *base, size_t stride, int n, int max,
-                  char *buf, size_t len);
 
 #endif

@@ -24,11 +24,15 @@ struct Road *vrsh_toroad(lua_State *L, int idx);   /* NULL unless a live road */
 void vrsh_road_hold(lua_State *L, int idx, int delta);
 void vrsh_pushroad(lua_State *L, struct Road *r);
 
-/* l_truck.c: the truck userdata (metatable "vrsh.truck"); checktruck raises
- * unless idx holds a truck; pushtruck pushes a new userdata copy of t. */
-struct Truck;
-const struct Truck *vrsh_checktruck(lua_State *L, int idx);
-void vrsh_pushtruck(lua_State *L, const struct Truck *t);
+/* l_truck.c: the truck userdata (metatable "vrsh.truck").  checkvehicle
+ * raises unless idx holds a truck and returns its compiled vehicle (valid
+ * while the truck lives and is not changed); checkvehicle_ref takes a
+ * reference that the caller drops with vehicle_unref; pushtruck pushes a
+ * copy of the truck at idx (sharing its vehicle). */
+struct Vehicle;
+const struct Vehicle *vrsh_checkvehicle(lua_State *L, int idx);
+struct Vehicle *vrsh_checkvehicle_ref(lua_State *L, int idx);
+void vrsh_pushtruck(lua_State *L, int idx);
 
 /* l_sim.c: simulate()'s option parser (km/h in, SI out; raises naming fname)
  * and a new result userdata (metatable "vrsh.result") on the stack that keeps

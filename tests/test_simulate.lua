@@ -23,8 +23,8 @@ end
 test("at rest on a flat road the truck stays in equilibrium", function()
   local res = simulate(truck.new(), road.flat { length = 300 }, { speed = 1, duration = 10, warmup = 0, out_dt = 0.01 })
   check(res.samples == 1001 and res.recorded == 1001, "%d samples", res.samples)
-  for _, c in ipairs { "z_c", "theta_c", "phi_c", "z_s", "theta_s", "phi_s", "z_1", "phi_1",
-                       "z_2", "theta_2", "phi_2", "z_3", "theta_3", "phi_3" } do
+  for _, c in ipairs { "tractor.z", "tractor.theta", "tractor.phi", "trailer.z", "trailer.theta", "trailer.phi", "axle1.z", "axle1.phi",
+                       "bogie2.z", "bogie2.theta", "bogie2.phi", "bogie3.z", "bogie3.theta", "bogie3.phi" } do
     local s = res:series(c)
     for i = 1, #s, 10 do check(math.abs(s[i]) < 1e-9, "%s = %g at sample %d", c, s[i], i) end
     check(math.abs(s[#s]) < 1e-9, "%s = %g after 10 s", c, s[#s])
@@ -93,7 +93,7 @@ test("identical tracks give no roll; swapped tracks mirror", function()
   local x, L, R = rough(100, 0.01)
   local t = truck.new()
   local same = simulate(t, road.profile { x = x, left = L, right = L }, { speed = 60 })
-  for _, c in ipairs { "phi_c", "phi_s", "phi_1", "phi_2", "phi_3" } do
+  for _, c in ipairs { "tractor.phi", "trailer.phi", "axle1.phi", "bogie2.phi", "bogie3.phi" } do
     for _, v in ipairs(same:series(c)) do check(v == 0, "%s = %g on identical tracks", c, v) end
   end
   local a = simulate(t, road.profile { x = x, left = L, right = R }, { speed = 60 })
@@ -103,8 +103,8 @@ test("identical tracks give no roll; swapped tracks mirror", function()
     near(a.wheels[i].dlc, b.wheels[j].dlc, 1e-9, 0, "dlc " .. a.wheels[i].name)
     near(a.wheels[i].kdmin, b.wheels[j].kdmin, 1e-9, 0, "kdmin " .. a.wheels[i].name)
   end
-  local pa, pb = a:series("phi_s"), b:series("phi_s")
-  for i = 1, #pa, 50 do near(pb[i], -pa[i], 1e-9, 1e-15, "phi_s") end
+  local pa, pb = a:series("trailer.phi"), b:series("trailer.phi")
+  for i = 1, #pa, 50 do near(pb[i], -pa[i], 1e-9, 1e-15, "trailer.phi") end
   check(a.wheels[1].dlc ~= a.wheels[2].dlc, "tracks should differ")
 end)
 
@@ -206,7 +206,7 @@ test("record: series, csv (atomic), record = false", function()
   local v = {}
   for s in first:gmatch("[^,]+") do v[#v + 1] = tonumber(s) end
   near(v[1], res:series("t")[1], 1e-14); near(v[5], res:series("F2R")[1], 1e-14)
-  near(v[#v], res:series("phi_3")[1], 1e-14, 1e-300)
+  near(v[#v], res:series("bogie3.phi")[1], 1e-14, 1e-300)
   -- the file has the umask's mode, like any other output (road:save, report.csv), not mkstemp's 0600
   local other = tmpname(".csv")
   r:save(other)
@@ -251,7 +251,7 @@ test("error messages", function()
   fails("simulate: argument 3 must be the options table", simulate, t, r)
   fails("truck expected, got table", simulate, {}, r, { speed = 50 })
   local x, L, R = rough(60, 0.004)
-  fails("simulate: option 'dt' must be <= 0.001778 s for rk4 with this truck %(got 0.05%): its fastest mode %(phi_2, eigenvalue %-1566.9 1/s",
+  fails("simulate: option 'dt' must be <= 0.001778 s for rk4 with this truck %(got 0.05%): its fastest mode %(bogie2%.phi, eigenvalue %-1566.9 1/s",
     simulate, t, road.profile { x = x, left = L, right = R }, { speed = 50, dt = 0.05, out_dt = 0.05 })
   -- the limit follows the truck: halving vmu about halves it
   fails("option 'dt' must be <= 0.000918", simulate, truck.new { vmu = 0.005 }, road.profile { x = x, left = L, right = R }, { speed = 50 })

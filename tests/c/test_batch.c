@@ -4,6 +4,7 @@
  * order, progress through batch_wait, and Ctrl-C (vrsh_interrupt_flag set
  * from another thread) stopping a batch cleanly. */
 #include "ctest.h"
+#include "paper.h"
 #include "batch.h"
 #include "interrupt.h"
 #include "sim.h"
@@ -216,7 +217,7 @@ static int sim_job(void *ctx, size_t i)
     o.speed = 10.0 + 5.0 * (double)(i % 3);
     o.record = 0;
     char err[200];
-    sb->st[i] = sim_run(sb->t[i / 3], sb->road, &o, &sb->res[i], err, sizeof err);
+    sb->st[i] = paper_sim_run(sb->t[i / 3], sb->road, &o, &sb->res[i], err, sizeof err);
     return sb->st[i];
 }
 
@@ -249,9 +250,9 @@ TEST(sim_run_batch_bitwise_identical_on_1_and_2_workers)
     int st2 = batch_run(6, 2, sim_job, &s2, &f);
     CHECK(st1 == SIM_OK && st2 == SIM_OK, "statuses %d %d", st1, st2);
     for (int i = 0; i < 6; i++) {
-        CHECK(memcmp(s1.res[i].wheel, s2.res[i].wheel, sizeof s1.res[i].wheel) == 0, "job %d: wheel stats differ", i);
-        CHECK(memcmp(s1.res[i].axle, s2.res[i].axle, sizeof s1.res[i].axle) == 0, "job %d: axle stats differ", i);
-        CHECK(memcmp(s1.res[i].susp, s2.res[i].susp, sizeof s1.res[i].susp) == 0, "job %d: suspension stats differ", i);
+        CHECK(memcmp(s1.res[i].wheel, s2.res[i].wheel, PAPER_NWHEEL * sizeof s1.res[i].wheel[0]) == 0, "job %d: wheel stats differ", i);
+        CHECK(memcmp(s1.res[i].axle, s2.res[i].axle, PAPER_NAXLE * sizeof s1.res[i].axle[0]) == 0, "job %d: axle stats differ", i);
+        CHECK(memcmp(s1.res[i].susp, s2.res[i].susp, PAPER_NSUSP * sizeof s1.res[i].susp[0]) == 0, "job %d: suspension stats differ", i);
         CHECK(s1.res[i].steps == s2.res[i].steps && s1.res[i].samples == s2.res[i].samples && s1.res[i].samples > 0,
               "job %d: steps/samples differ or empty", i);
         /* and the jobs are genuinely different: speed and truck matter */
@@ -272,7 +273,7 @@ static int long_job(void *ctx, size_t i)
     sim_options_default(&o);
     o.speed = 20.0 / 3.6;
     char err[200];
-    return sim_run(lb->t, lb->road, &o, &lb->res[i], err, sizeof err);
+    return paper_sim_run(lb->t, lb->road, &o, &lb->res[i], err, sizeof err);
 }
 
 static void *interrupt_after_two(void *arg)

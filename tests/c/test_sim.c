@@ -6,6 +6,7 @@
  * VRSH_ACCURACY=1 runs the full accuracy sweep (classes A-E, 10-120 km/h)
  * and prints the table quoted in man/vrsh-lua.7. */
 #include "ctest.h"
+#include "paper.h"
 #include "model.h"
 #include "sim.h"
 #include "interrupt.h"
@@ -61,8 +62,8 @@ static double max_abs_q(const SimResult *res, int first_col, int ncol)
     return m;
 }
 #define COL_F 1
-#define COL_D (1 + MODEL_NWHEEL)
-#define COL_Q (1 + MODEL_NWHEEL + MODEL_NSUSP)
+#define COL_D (1 + PAPER_NWHEEL)
+#define COL_Q (1 + PAPER_NWHEEL + PAPER_NSUSP)
 
 TEST(equilibrium_at_rest)
 {
@@ -73,11 +74,11 @@ TEST(equilibrium_at_rest)
     SimOptions o; sim_options_default(&o);
     o.speed = 1.0; o.duration = 10.0; o.warmup = 0; o.out_dt = 0.01;
     SimResult res;
-    int st = sim_run(&t, r, &o, &res, err, sizeof err);
+    int st = paper_sim_run(&t, r, &o, &res, err, sizeof err);
     CHECK(st == SIM_OK, "%s", err);
     if (st != SIM_OK) { road_free(r); return; }
     CHECK(res.rec.n == 1001, "%zu samples", res.rec.n);
-    double m = max_abs_q(&res, COL_Q, MODEL_NDOF);
+    double m = max_abs_q(&res, COL_Q, PAPER_NDOF);
     CHECK(m < 1e-9, "max |q| = %g after 10 s", m);
     NEAR(res.wheel[2].dlc, 0, 0, 1e-12);
     NEAR(res.wheel[2].kdmin, 1, 1e-12, 0);
@@ -91,17 +92,17 @@ TEST(natural_frequencies)
 {
     Truck t; truck_default(&t);
     Model m; char err[200];
-    CHECK(model_init(&m, &t, NULL, 20.0, err, sizeof err) == 0, "%s", err);
-    enum { n = MODEL_NDOF };
+    CHECK(paper_model(&m, &t, NULL, 20.0, err, sizeof err) == 0, "%s", err);
+    enum { n = PAPER_NDOF };
     gsl_matrix *K = gsl_matrix_alloc(n, n), *M = gsl_matrix_calloc(n, n);
-    double y[MODEL_NSTATE], dyp[MODEL_NSTATE], dym[MODEL_NSTATE], eps = 1e-6;
+    double y[PAPER_NSTATE], dyp[PAPER_NSTATE], dym[PAPER_NSTATE], eps = 1e-6;
     for (int i = 0; i < n; i++) {
         memset(y, 0, sizeof y);
         y[i] = eps;  model_rhs(&m, 0, y, dyp, NULL, NULL);
         y[i] = -eps; model_rhs(&m, 0, y, dym, NULL, NULL);
         for (int j = 0; j < n; j++)
-            gsl_matrix_set(K, j, i, -(dyp[n + j] - dym[n + j]) / (2 * eps) / m.inv_mass[j]);
-        gsl_matrix_set(M, i, i, 1.0 / m.inv_mass[i]);
+            gsl_matrix_set(K, j, i, -(dyp[n + j] - dym[n + j]) / (2 * eps) / m.veh->inv_mass[j]);
+        gsl_matrix_set(M, i, i, 1.0 / m.veh->inv_mass[i]);
     }
     double kmax = 0, asym = 0;
     for (int i = 0; i < n; i++)
@@ -135,7 +136,7 @@ static int run(const Truck *t, const Road *r, double kmh, int method, double dt,
     o.speed = kmh / 3.6; o.method = method; o.dt = dt; o.rtol = rtol; o.atol = rtol * 1e-3;
     o.record = record;
     char err[300];
-    int st = sim_run(t, r, &o, res, err, sizeof err);
+    int st = paper_sim_run(t, r, &o, res, err, sizeof err);
     if (st != SIM_OK) printf("# sim_run: %s\n", err);
     return st;
 }
@@ -159,7 +160,7 @@ TEST(identical_tracks_no_roll_and_mirror)
     CHECK(run(&t, swap, 60, SIM_RK4, NAN, 0, 1, &r3) == SIM_OK, "swap");
     double worst = 0, fmaxv = 0;
     for (size_t i = 0; i < r2.rec.n; i++) {
-        for (int w = 0; w < MODEL_NWHEEL; w++) {
+        for (int w = 0; w < PAPER_NWHEEL; w++) {
             double f2 = sim_record_get(&r2.rec, i, COL_F + w), f3 = sim_record_get(&r3.rec, i, COL_F + (w ^ 1));
             worst = fmax(worst, fabs(f2 - f3)); fmaxv = fmax(fmaxv, fabs(f2));
         }
@@ -169,7 +170,7 @@ TEST(identical_tracks_no_roll_and_mirror)
         }
     }
     CHECK(worst <= 1e-9 * fmaxv, "mirror: forces differ by %g N", worst);
-    for (int w = 0; w < MODEL_NWHEEL; w++) NEAR(r2.wheel[w].dlc, r3.wheel[w ^ 1].dlc, 1e-9, 0);
+    for (int w = 0; w < PAPER_NWHEEL; w++) NEAR(r2.wheel[w].dlc, r3.wheel[w ^ 1].dlc, 1e-9, 0);
     CHECK(roll == 0.0 && r2.wheel[0].dlc != r2.wheel[1].dlc, "independent tracks should differ");
     sim_result_free(&r1); sim_result_free(&r2); sim_result_free(&r3);
     road_free(a); road_free(same); road_free(swap);
@@ -180,7 +181,7 @@ static double force_error(const SimResult *a, const SimResult *ref)
 {
     double e = 0;
     for (size_t i = 0; i < a->rec.n && i < ref->rec.n; i++)
-        for (int w = 0; w < MODEL_NWHEEL; w++)
+        for (int w = 0; w < PAPER_NWHEEL; w++)
             e = fmax(e, fabs(sim_record_get(&a->rec, i, COL_F + w) - sim_record_get(&ref->rec, i, COL_F + w)));
     return e;
 }
@@ -217,9 +218,9 @@ static double default_error(const Truck *t, const Road *r, double kmh, double *d
     double e = 0;
     *dlc_ref = 0;
     *ext = 0;
-    for (int c = 0; c < MODEL_NWHEEL + 5; c++) {
-        const ForceStats *a = c < MODEL_NWHEEL ? &def.wheel[c] : &def.axle[c - MODEL_NWHEEL];
-        const ForceStats *b = c < MODEL_NWHEEL ? &ref.wheel[c] : &ref.axle[c - MODEL_NWHEEL];
+    for (int c = 0; c < PAPER_NWHEEL + 5; c++) {
+        const ForceStats *a = c < PAPER_NWHEEL ? &def.wheel[c] : &def.axle[c - PAPER_NWHEEL];
+        const ForceStats *b = c < PAPER_NWHEEL ? &ref.wheel[c] : &ref.axle[c - PAPER_NWHEEL];
         e = fmax(e, fabs(a->dlc - b->dlc) / b->dlc);
         *dlc_ref = fmax(*dlc_ref, b->dlc);
         *ext = fmax(*ext, fmax(fabs(a->kdmin - b->kdmin), fabs(a->kdmax_peak - b->kdmax_peak)));
@@ -279,20 +280,20 @@ TEST(big_bump_liftoff_and_bumpstop)
     SimOptions o; sim_options_default(&o);
     o.speed = 60 / 3.6; o.warmup = 1.0;
     SimResult res; char err[300];
-    int st = sim_run(&t, r, &o, &res, err, sizeof err);
+    int st = paper_sim_run(&t, r, &o, &res, err, sizeof err);
     CHECK(st == SIM_OK, "%s", err);
     if (st != SIM_OK) { road_free(r); return; }
     double Fmin = INFINITY;
     int lifted = 0, stopped = 0;
     for (size_t i = 0; i < res.rec.n; i++)
-        for (int w = 0; w < MODEL_NWHEEL; w++) Fmin = fmin(Fmin, sim_record_get(&res.rec, i, COL_F + w));
+        for (int w = 0; w < PAPER_NWHEEL; w++) Fmin = fmin(Fmin, sim_record_get(&res.rec, i, COL_F + w));
     CHECK(Fmin == 0.0, "smallest wheel force %g N (never negative, 0 off the road)", Fmin);
-    for (int w = 0; w < MODEL_NWHEEL; w++)
+    for (int w = 0; w < PAPER_NWHEEL; w++)
         if (res.wheel[w].liftoff > 0) {
             lifted++;
-            CHECK(res.wheel[w].kdmin == 0.0, "wheel %s lifted but kdmin %g", model_wheel_names[w], res.wheel[w].kdmin);
+            CHECK(res.wheel[w].kdmin == 0.0, "wheel %s lifted but kdmin %g", paper_wheel_names[w], res.wheel[w].kdmin);
         }
-    for (int k = 0; k < MODEL_NSUSP; k++)
+    for (int k = 0; k < PAPER_NSUSP; k++)
         if (res.susp[k].bumpstop > 0) {
             stopped++;
             CHECK(res.susp[k].max_compression > res.susp[k].fd, "bumpstop without compression > fd");
@@ -304,13 +305,13 @@ TEST(big_bump_liftoff_and_bumpstop)
     size_t n = res.rec.n;
     CHECK(n == res.samples, "record %zu rows, %zu samples", n, res.samples);
     double *v = malloc(n * sizeof *v);
-    for (int c = 0; c < MODEL_NWHEEL + 5; c++) {
-        const ForceStats *fs = c < MODEL_NWHEEL ? &res.wheel[c] : &res.axle[c - MODEL_NWHEEL];
+    for (int c = 0; c < PAPER_NWHEEL + 5; c++) {
+        const ForceStats *fs = c < PAPER_NWHEEL ? &res.wheel[c] : &res.axle[c - PAPER_NWHEEL];
         double ss = 0, mn = INFINITY, mx = -INFINITY;
         size_t zeros = 0;
         for (size_t i = 0; i < n; i++) {
-            double F = c < MODEL_NWHEEL ? sim_record_get(&res.rec, i, COL_F + c)
-                : sim_record_get(&res.rec, i, COL_F + 2 * (c - MODEL_NWHEEL)) + sim_record_get(&res.rec, i, COL_F + 2 * (c - MODEL_NWHEEL) + 1);
+            double F = c < PAPER_NWHEEL ? sim_record_get(&res.rec, i, COL_F + c)
+                : sim_record_get(&res.rec, i, COL_F + 2 * (c - PAPER_NWHEEL)) + sim_record_get(&res.rec, i, COL_F + 2 * (c - PAPER_NWHEEL) + 1);
             ss += (F - fs->Fs) * (F - fs->Fs);
             mn = fmin(mn, F); mx = fmax(mx, F);
             zeros += F == 0.0;
@@ -327,7 +328,7 @@ TEST(big_bump_liftoff_and_bumpstop)
         NEAR(fs->kd_p05, v[(size_t)(0.05 * (double)n)], 0, 1e-3);
         NEAR(fs->kd_p95, v[(size_t)(0.95 * (double)n)], 0, 1e-3);
     }
-    for (int k = 0; k < MODEL_NSUSP; k++) {
+    for (int k = 0; k < PAPER_NSUSP; k++) {
         size_t over = 0; double mx = -INFINITY;
         for (size_t i = 0; i < n; i++) {
             double d = sim_record_get(&res.rec, i, COL_D + k);
@@ -347,21 +348,22 @@ TEST(friction_is_coulomb_for_small_vmu)
     Truck t; truck_default(&t);
     t.vmu = 1e-5;
     Model m; char err[200];
-    model_init(&m, &t, NULL, 10, err, sizeof err);
-    double y[MODEL_NSTATE] = { 0 }, dy[MODEL_NSTATE];
+    paper_model(&m, &t, NULL, 10, err, sizeof err);
+    double y[PAPER_NSTATE] = { 0 }, dy[PAPER_NSTATE];
     for (int sgn = -1; sgn <= 1; sgn += 2)
         for (double rate = 1e-3; rate < 2; rate *= 10) {
             /* both front springs compress at `rate` (axle rises): body force = 2 (C1 rate + F_mu) */
             memset(y, 0, sizeof y);
-            y[MODEL_NDOF + Q_Z1] = sgn * rate;
+            y[PAPER_NDOF + Q_Z1] = sgn * rate;
             model_rhs(&m, 0, y, dy, NULL, NULL);
-            double Fbody = dy[MODEL_NDOF + Q_ZC] / m.inv_mass[Q_ZC];  /* + front, - nothing else */
+            double Fbody = dy[PAPER_NDOF + Q_ZC] / m.veh->inv_mass[Q_ZC];  /* + front, - nothing else */
             double Fmu = Fbody / 2 - t.C1 * sgn * rate;
-            NEAR(Fmu, sgn * t.mu1 * m.st.S[0] / 2, 1e-9, 0);
+            TruckStatic st; truck_static(&t, &st, err, sizeof err);
+            NEAR(Fmu, sgn * t.mu1 * st.S[0] / 2, 1e-9, 0);
         }
     memset(y, 0, sizeof y);
     model_rhs(&m, 0, y, dy, NULL, NULL);
-    NEAR(dy[MODEL_NDOF + Q_ZC], 0, 0, 0);
+    NEAR(dy[PAPER_NDOF + Q_ZC], 0, 0, 0);
     /* dynamically: a friction-dominated run converges as vmu -> 0 */
     Truck a = t, b = t;
     truck_scale(&a, "mu", 4); truck_scale(&b, "mu", 4);
@@ -370,10 +372,10 @@ TEST(friction_is_coulomb_for_small_vmu)
     SimOptions o; sim_options_default(&o);
     o.speed = 50 / 3.6; o.dt = 2.5e-5; o.record = 0;   /* mu x4 at vmu 1e-3: RK4 limit 4.7e-5 s */
     SimResult ra, rb;
-    CHECK(sim_run(&a, r, &o, &ra, err, sizeof err) == SIM_OK, "%s", err);
-    CHECK(sim_run(&b, r, &o, &rb, err, sizeof err) == SIM_OK, "%s", err);
+    CHECK(paper_sim_run(&a, r, &o, &ra, err, sizeof err) == SIM_OK, "%s", err);
+    CHECK(paper_sim_run(&b, r, &o, &rb, err, sizeof err) == SIM_OK, "%s", err);
     double worst = 0;
-    for (int w = 0; w < MODEL_NWHEEL; w++) worst = fmax(worst, fabs(ra.wheel[w].dlc / rb.wheel[w].dlc - 1));
+    for (int w = 0; w < PAPER_NWHEEL; w++) worst = fmax(worst, fabs(ra.wheel[w].dlc / rb.wheel[w].dlc - 1));
     printf("# friction x4: DLC changes by at most %.2g%% from vmu 2e-3 to 1e-3 m/s\n", 100 * worst);
     CHECK(worst < 0.03, "DLC changed by %g from vmu 2e-3 to 1e-3", worst);
     sim_result_free(&ra); sim_result_free(&rb);
@@ -400,36 +402,36 @@ TEST(errors)
         sim_options_default(&o);
         o.speed = 20;
         *cases[i].field = cases[i].val;
-        int st = sim_run(&t, r, &o, &res, err, sizeof err);
+        int st = paper_sim_run(&t, r, &o, &res, err, sizeof err);
         CHECK(st == SIM_EINVAL && strstr(err, cases[i].pat), "%s: status %d '%s'", cases[i].opt, st, err);
     }
     /* a record that would not fit in memory is refused before it starts */
     sim_options_default(&o);
     o.speed = 20; o.warmup = 0;
     double mem = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
-    o.out_dt = 3.0 / (0.6 * mem / (SIM_NCOL * sizeof(double)));
-    CHECK(sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "the record would need "), "%s", err);
+    o.out_dt = 3.0 / (0.6 * mem / (PAPER_NCOL * sizeof(double)));
+    CHECK(paper_sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "the record would need "), "%s", err);
     sim_options_default(&o);
     o.speed = 20; o.duration = 2; o.distance = 20;
-    CHECK(sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "not both"), "%s", err);
+    CHECK(paper_sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "not both"), "%s", err);
     Road *shortr = bump_road(0.01, 1, 2, 10);
     sim_options_default(&o);
     o.speed = 20;
-    CHECK(sim_run(&t, shortr, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "shorter than the truck"), "%s", err);
+    CHECK(paper_sim_run(&t, shortr, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "shorter than the truck"), "%s", err);
     /* RK4 past its stability limit is refused up front, naming the limit */
     sim_options_default(&o);
     o.speed = 20; o.dt = 0.002;
-    CHECK(sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "must be <= 0.001778 s"), "%s", err);
+    CHECK(paper_sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "must be <= 0.001778 s"), "%s", err);
     /* and with the check off, far beyond it: a blow-up naming time and coordinate */
     sim_options_default(&o);
     o.speed = 20; o.dt = 0.05; o.out_dt = 0.05; o.unchecked_dt = 1;
-    int st = sim_run(&t, r, &o, &res, err, sizeof err);
+    int st = paper_sim_run(&t, r, &o, &res, err, sizeof err);
     CHECK(st == SIM_EBLOWUP && strstr(err, "blow-up at t = ") && strstr(err, "is "), "status %d '%s'", st, err);
     printf("# %s\n", err);
     t.M1 = -1;
     sim_options_default(&o);
     o.speed = 20;
-    CHECK(sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "'M1'"), "%s", err);
+    CHECK(paper_sim_run(&t, r, &o, &res, err, sizeof err) == SIM_EINVAL && strstr(err, "'M1'"), "%s", err);
     road_free(r); road_free(shortr);
 }
 
@@ -442,13 +444,13 @@ TEST(sampling_off_the_grid_and_adaptive)
     SimOptions o; sim_options_default(&o);
     SimResult a, b, c; char err[300];
     o.speed = 72 / 3.6; o.dt = 4e-4; o.out_dt = 1e-3; o.record = 0;
-    CHECK(sim_run(&t, r, &o, &a, err, sizeof err) == SIM_OK, "%s", err);
+    CHECK(paper_sim_run(&t, r, &o, &a, err, sizeof err) == SIM_OK, "%s", err);
     o.dt = 2e-4;
-    CHECK(sim_run(&t, r, &o, &b, err, sizeof err) == SIM_OK, "%s", err);
+    CHECK(paper_sim_run(&t, r, &o, &b, err, sizeof err) == SIM_OK, "%s", err);
     o.method = SIM_RKF45; o.rtol = 1e-8; o.atol = 1e-11; o.dt = NAN;
-    CHECK(sim_run(&t, r, &o, &c, err, sizeof err) == SIM_OK, "%s", err);
+    CHECK(paper_sim_run(&t, r, &o, &c, err, sizeof err) == SIM_OK, "%s", err);
     CHECK(a.samples == b.samples && a.samples == c.samples, "samples %zu %zu %zu", a.samples, b.samples, c.samples);
-    for (int w = 0; w < MODEL_NWHEEL; w++) {
+    for (int w = 0; w < PAPER_NWHEEL; w++) {
         NEAR(a.wheel[w].dlc, b.wheel[w].dlc, 1e-5, 0);
         NEAR(c.wheel[w].dlc, b.wheel[w].dlc, 1e-5, 0);
         NEAR(a.wheel[w].kdmin, b.wheel[w].kdmin, 0, 1e-5);
@@ -466,13 +468,13 @@ TEST(interrupt_stops_the_run)
     o.speed = 20;
     SimResult res; char err[200];
     vrsh_interrupt_flag = 1;
-    int st = sim_run(&t, r, &o, &res, err, sizeof err);
+    int st = paper_sim_run(&t, r, &o, &res, err, sizeof err);
     vrsh_interrupt_flag = 0;
     CHECK(st == SIM_EINTR && strstr(err, "interrupted at t = 0.1 s") && res.rec.n == 0,
           "status %d '%s', %zu rows", st, err, res.rec.n);
     o.method = SIM_RKCK;
     vrsh_interrupt_flag = 1;
-    st = sim_run(&t, r, &o, &res, err, sizeof err);
+    st = paper_sim_run(&t, r, &o, &res, err, sizeof err);
     vrsh_interrupt_flag = 0;
     CHECK(st == SIM_EINTR && strstr(err, "interrupted"), "adaptive: status %d '%s'", st, err);
     road_free(r);

@@ -1,6 +1,7 @@
 /* test_stability.c — RK4's step limit from the linearised truck (stability.c)
  * against MODEL.md §10 and against RK4 itself, stepped by hand here. */
 #include "ctest.h"
+#include "paper.h"
 #include "stability.h"
 #include <string.h>
 
@@ -8,7 +9,7 @@ static Stability limit_of(const Truck *t)
 {
     Model m; Stability s = { 0 };
     char err[256];
-    if (model_init(&m, t, NULL, 20.0, err, sizeof err) || stability_rk4(&m, &s, err, sizeof err))
+    if (paper_model(&m, t, NULL, 20.0, err, sizeof err) || stability_rk4(m.veh, &s, err, sizeof err))
         printf("# %s\n", err);
     return s;
 }
@@ -19,22 +20,22 @@ static Stability limit_of(const Truck *t)
 static double rk4_growth(const Truck *t, double h, int n)
 {
     Model m; char err[256];
-    model_init(&m, t, NULL, 20.0, err, sizeof err);
-    double y[MODEL_NSTATE] = { 0 }, k[4][MODEL_NSTATE], u[MODEL_NSTATE];
-    for (int i = 0; i < MODEL_NDOF; i++) y[i] = 1e-9 * (1 + i % 3);
+    paper_model(&m, t, NULL, 20.0, err, sizeof err);
+    double y[PAPER_NSTATE] = { 0 }, k[4][PAPER_NSTATE], u[PAPER_NSTATE];
+    for (int i = 0; i < PAPER_NDOF; i++) y[i] = 1e-9 * (1 + i % 3);
     for (int s = 0; s < n; s++) {
         double tt = s * h;
         model_rhs(&m, tt, y, k[0], NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) u[i] = y[i] + 0.5 * h * k[0][i];
+        for (int i = 0; i < PAPER_NSTATE; i++) u[i] = y[i] + 0.5 * h * k[0][i];
         model_rhs(&m, tt + 0.5 * h, u, k[1], NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) u[i] = y[i] + 0.5 * h * k[1][i];
+        for (int i = 0; i < PAPER_NSTATE; i++) u[i] = y[i] + 0.5 * h * k[1][i];
         model_rhs(&m, tt + 0.5 * h, u, k[2], NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) u[i] = y[i] + h * k[2][i];
+        for (int i = 0; i < PAPER_NSTATE; i++) u[i] = y[i] + h * k[2][i];
         model_rhs(&m, tt + h, u, k[3], NULL, NULL);
-        for (int i = 0; i < MODEL_NSTATE; i++) y[i] += h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
+        for (int i = 0; i < PAPER_NSTATE; i++) y[i] += h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
     }
     double worst = 0;
-    for (int i = 0; i < MODEL_NDOF; i++) if (fabs(y[i]) > worst) worst = fabs(y[i]);
+    for (int i = 0; i < PAPER_NDOF; i++) if (fabs(y[i]) > worst) worst = fabs(y[i]);
     return worst;
 }
 

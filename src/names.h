@@ -1,0 +1,15 @@
+/* names.h — "did you mean" for unknown names (names.c).  Plain C. */
+#ifndef VRSH_NAMES_H
+#define VRSH_NAMES_H
+#include <stddef.h>
+
+/* "did you mean": up to max names closest to name (case-insensitive edit
+ * distance) among n candidates, joined by ", " into buf; returns how many
+ * (0 leaves buf "").  Candidate i is the const char * at
+ * (char *)base + i * stride, so both a plain array of names
+ * (stride sizeof(char *)) and an array of structs whose first member is the
+ * name (truck_params, stride sizeof(TruckParam)) work. */
+int names_closest(const char *name, const void *base, size_t stride, int n, int max,
+                  char *buf, size_t len);
+
+#endif
