@@ -116,8 +116,10 @@ static double numfield(lua_State *L, int idx, const char *k, const char *fn, con
     lua_pushstring(L, k);
     int t = lua_rawget(L, idx);
     double v = NAN;
-    if (t == LUA_TNUMBER) v = lua_tonumber(L, -1);
-    else if (t != LUA_TNIL)
+    if (t == LUA_TNUMBER) {
+        v = lua_tonumber(L, -1);
+        if (isnan(v)) luaL_error(L, "%s: %s: %s must be a finite number (got nan)", fn, w, k);
+    } else if (t != LUA_TNIL)
         luaL_error(L, "%s: %s: %s must be a number (got %s)", fn, w, k, luaL_typename(L, -1));
     lua_pop(L, 1);
     return v;
@@ -184,7 +186,7 @@ static void read_desc(lua_State *L, int idx, VehDesc *d, const char *fn)
     checkfields(L, idx, fn, "description", top_fields);
     vehdesc_init(d);
     strfield(L, idx, "name", d->name, sizeof d->name, fn, "description");
-    double g = numfield(L, idx, "g", fn, "description"), vmu = numfield(L, idx, "vmu", fn, "description");
+    double g = numfield(L, idx, "g", fn, "vehicle"), vmu = numfield(L, idx, "vmu", fn, "vehicle");
     if (!isnan(g)) d->g = g;
     if (!isnan(vmu)) d->vmu = vmu;
     char w[80];
