@@ -26,7 +26,7 @@ LUA_SRC  := src/main.c $(wildcard src/l_*.c)
 CORE_SRC := $(filter-out $(LUA_SRC),$(wildcard src/*.c))
 LUA_OBJ  := $(LUA_SRC:src/%.c=$(B)/%.o)
 CORE_OBJ := $(CORE_SRC:src/%.c=$(B)/%.o)
-EMBED    := $(sort $(wildcard lua/*.lua)) man/vrsh-lua.7 man/vrsh.1
+EMBED    := $(sort $(wildcard lua/*.lua lua/vehicles/*.lua)) man/vrsh-lua.7 man/vrsh.1 man/vrsh-model.7
 CTESTS   := $(patsubst tests/c/%.c,$(B)/tests/%,$(wildcard tests/c/test_*.c))
 
 .PHONY: all ctests debug check check-asan fuzz demo deps install uninstall clean bench
@@ -136,14 +136,18 @@ $(B)/bench/bench_core: bench/bench_core.c bench/paper_rhs.c bench/paper_rhs.h $(
 	$(CC) $(ALL_CFLAGS) -Ibench -o $@ bench/bench_core.c bench/paper_rhs.c $(CORE_OBJ) $(ALL_LIBS)
 
 install: vrsh
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man7 $(DESTDIR)$(SHAREDIR)/lua
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man7 $(DESTDIR)$(SHAREDIR)/lua \
+	    $(DESTDIR)$(SHAREDIR)/lua/vehicles
 	install -m 755 vrsh $(DESTDIR)$(BINDIR)/vrsh
 	install -m 644 man/vrsh.1 $(DESTDIR)$(MANDIR)/man1/vrsh.1
 	install -m 644 man/vrsh-lua.7 $(DESTDIR)$(MANDIR)/man7/vrsh-lua.7
+	install -m 644 man/vrsh-model.7 $(DESTDIR)$(MANDIR)/man7/vrsh-model.7
 	install -m 644 lua/*.lua $(DESTDIR)$(SHAREDIR)/lua/
+	install -m 644 lua/vehicles/*.lua $(DESTDIR)$(SHAREDIR)/lua/vehicles/
 
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/vrsh $(DESTDIR)$(MANDIR)/man1/vrsh.1 $(DESTDIR)$(MANDIR)/man7/vrsh-lua.7
+	rm -f $(DESTDIR)$(BINDIR)/vrsh $(DESTDIR)$(MANDIR)/man1/vrsh.1 $(DESTDIR)$(MANDIR)/man7/vrsh-lua.7 \
+	    $(DESTDIR)$(MANDIR)/man7/vrsh-model.7
 	rm -rf $(DESTDIR)$(SHAREDIR)
 
 clean:

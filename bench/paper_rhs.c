@@ -55,7 +55,7 @@ static inline double paper_tanh_fast(double x)
     return copysign(t, x);      /* NaN stays NaN */
 }
 
-/* Suspension force of group g (MODEL.md §5.1), compression d, rate dd. */
+/* Suspension force of group g (vrsh-model(7), FORCES), compression d, rate dd. */
 static inline double paper_susp_force(const Paper *m, int g, double d, double dd)
 {
     double F = m->K[g] * d + m->C[g] * dd + m->fr[g] * paper_tanh_fast(dd * m->inv_vmu);
@@ -63,7 +63,7 @@ static inline double paper_susp_force(const Paper *m, int g, double d, double dd
     return F;
 }
 
-/* Total tyre force of axle a (MODEL.md §5.2): wheel displacement xi and rate
+/* Total tyre force of axle a (vrsh-model(7), FORCES): wheel displacement xi and rate
  * xid, road height r and rate rd under it. */
 static inline double paper_tyre_force(const Paper *m, int a, double xi, double xid, double r, double rd)
 {

@@ -6,7 +6,7 @@
 -- (.SH) are topics too.  The roff is rendered to plain text here.
 local M = {}
 
-local PAGES = { "man/vrsh-lua.7", "man/vrsh.1" }
+local PAGES = { "man/vrsh-lua.7", "man/vrsh.1", "man/vrsh-model.7" }
 local WIDTH = 78
 
 ---------------------------------------------------------------- roff text --

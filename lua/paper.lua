@@ -1,6 +1,6 @@
 -- paper.lua — the paper reproduction behind scenarios/*.lua (require
 -- "vrsh.paper"): the options of a scenario (output directory, quick form),
--- the runs behind each result of MODEL.md §9 (all through simulate_batch or
+-- the runs behind each result of vrsh-model(7), THE PAPER'S RESULTS (all through simulate_batch or
 -- sweep.run, record = false unless a history is drawn), tables in txt, CSV
 -- and JSON, plots in PNG and SVG, and the paper's headline numbers.
 local report = require "vrsh.report"
@@ -10,7 +10,7 @@ local sweep = require "vrsh.sweep"
 local M = {}
 local fmt = string.format
 
--- The paper's headline numbers (MODEL.md §9) ---------------------------------
+-- The paper's headline numbers (vrsh-model(7), THE PAPER'S RESULTS) ---------------------------------
 
 M.paper = {
   kdmin_C72 = 0.55, kdmin_D72 = 0.22,       -- Fig. 6, axles 2 and 3
@@ -24,7 +24,7 @@ M.limits = { kdmin = 0.5, kdmax = 1.5, nu = 1.56 }
 -- lower bound of the class (half of it), m^3
 M.Gd0 = { A = 16e-6, B = 64e-6, C = 256e-6, D = 1024e-6, E = 4096e-6 }
 
--- the parameters MODEL.md §3 marks as assumed (the paper does not print them)
+-- the parameters vrsh-model(7), THE PAPER'S TRUCK marks as assumed (the paper does not print them)
 M.assumed = { "b2", "b3", "Icy", "Icx", "Isy", "Isx", "I1x", "I2y", "I2x", "I3y", "I3x",
   "fd1", "fd2", "fd3", "Kbs1", "Kbs2", "Kbs3", "Kk", "Ck", "bk", "vmu" }
 
@@ -257,7 +257,7 @@ local function axle_min(row, m, axles)
 end
 
 -- derived columns: max(0, 1 - 1.9*dlc) per axle (what the paper's kdmin values
--- fit, MODEL.md §9; 0 <= kdmin as in its Eq. 9), worst of axles 2 and 3
+-- fit, vrsh-model(7), THE PAPER'S RESULTS; 0 <= kdmin as in its Eq. 9), worst of axles 2 and 3
 local function derive(row)
   local worst = math.huge
   for a = 1, 5 do
@@ -349,9 +349,9 @@ end
 -- the two readings of the kdmin limit: field .. a is the per-axle kdmin used
 -- (M.violation gives nil or the first limit a row breaks)
 M.criteria = {
-  { name = "kdmin", text = "kdmin = min F/F_S >= 0.5 and kdmax <= 1.5 (MODEL.md 8)",
+  { name = "kdmin", text = "kdmin = min F/F_S >= 0.5 and kdmax <= 1.5 (vrsh-model(7), ASSESSMENT FACTORS)",
     field = "kdmin" },
-  { name = "fit", text = "1 - 1.9*DLC >= 0.5 and kdmax <= 1.5 (the paper's kdmin, MODEL.md 9)",
+  { name = "fit", text = "1 - 1.9*DLC >= 0.5 and kdmax <= 1.5 (the paper's kdmin, vrsh-model(7), THE PAPER'S RESULTS)",
     field = "kdfit" },
 }
 function M.violation(row, crit)
@@ -681,7 +681,7 @@ end
 
 -- The side-by-side table ---------------------------------------------------------
 
--- M.compare{grid =, safe =, cross =} -> rows: each headline number of MODEL.md §9
+-- M.compare{grid =, safe =, cross =} -> rows: each headline number of vrsh-model(7), THE PAPER'S RESULTS
 -- beside vrsh's value for the class geometric mean and its lower bound
 function M.compare(cfg, o)
   local out = { columns = { "result", "paper", "mean", "d_mean", "lower", "d_lower", "closer" } }
@@ -754,14 +754,14 @@ function M.compare_text(rows, title)
     end
     show[i] = s
   end
-  return report.table(show, { { "result", title = "result (MODEL.md 9)" }, "paper",
+  return report.table(show, { { "result", title = "result (vrsh-model(7), THE PAPER'S RESULTS)" }, "paper",
     { "mean", title = "vrsh Gd0 mean" }, { "d_mean", title = "diff" }, { "lower", title = "vrsh Gd0 lower" },
     { "d_lower", title = "diff" }, "closer" }, { title = title })
 end
 
 function M.assumed_text()
   local p = truck.new():params()
-  local lines, line = { "Assumed parameters (MODEL.md 3: the paper does not print them; SI units):" }, " "
+  local lines, line = { "Assumed parameters (vrsh-model(7), THE PAPER'S TRUCK: the paper does not print them; SI units):" }, " "
   for _, n in ipairs(M.assumed) do
     local s = fmt("%s = %g", n, p[n])
     if #line + #s + 2 > 78 then lines[#lines + 1] = line .. ","; line = " " end

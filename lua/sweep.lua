@@ -8,12 +8,10 @@ local M = {}
 
 local fmt = string.format
 
--- the §8 factors of every axle; for the first two lower is worse
+-- the assessment factors (vrsh-model(7)) of every axle; for the first two lower is worse
 M.metrics = { "dlc", "kdmin", "kdmax", "kdmax_peak", "nu", "kd_p05", "kd_p95", "liftoff" }
 local lower_worse = { kdmin = true, kd_p05 = true }
 local susp_metrics = { "bumpstop", "max_compression" }
-local wheel_names = { "1L", "1R", "2L", "2R", "3L", "3R", "4L", "4R", "5L", "5R" }
-local susp_names = { "1L", "1R", "2L", "2R", "3L", "3R" }
 
 -- helpers --------------------------------------------------------------------
 
@@ -169,11 +167,19 @@ local function aggregate(row, results, wheels)
     susp[s] = results[s].suspension
     if wheels then wh[s] = results[s].wheels end
   end
+  -- the vehicle's own axles, wheels and suspension links (any layout)
+  local naxle = #axles[1]
+  local wheel_names, susp_names = {}, {}
+  -- (results without names, as test stand-ins make, get the paper's 1L 1R 2L ...)
+  local function pairname(i) return fmt("%d%s", (i + 1) // 2, i % 2 == 1 and "L" or "R") end
+  for w, x in ipairs(results[1].wheels or {}) do wheel_names[w] = x.name or pairname(w) end
+  for k, x in ipairs(susp[1] or {}) do susp_names[k] = x.name or pairname(k) end
   row.seeds = n
-  for a = 1, 5 do row["Fs" .. a] = axles[1][a].Fs end
+  row.axles = naxle
+  for a = 1, naxle do row["Fs" .. a] = axles[1][a].Fs end
   for _, m in ipairs(M.metrics) do
     local worst, wsd, wa
-    for a = 1, 5 do
+    for a = 1, naxle do
       local xs = {}
       for s = 1, n do xs[s] = axles[s][a][m] end
       local mu, sd = mean_sd(xs)
@@ -200,7 +206,8 @@ local function aggregate(row, results, wheels)
       if wheels then row[m .. name], row[m .. name .. "_sd"] = mu, sd end
       if worst == nil or mu > worst then worst, wsd = mu, sd end
     end
-    row[m], row[m .. "_sd"] = worst, wsd
+    -- a vehicle without bump stops or clearances never touches one
+    row[m], row[m .. "_sd"] = worst or 0, wsd or 0
   end
   return row
 end
@@ -285,7 +292,7 @@ local function violation(row, limits)
     if m == "bumpstop" or m == "max_compression" then
       if row[m] > lim then return fmt("%s %.4g > %g", m, row[m], lim) end
     else
-      for a = 1, 5 do
+      for a = 1, row.axles do
         local x = row[m .. a]
         if x ~= x then return fmt("%s on axle %d is nan", m, a) end
         if lower_worse[m] and x < lim then return fmt("%s %.4g < %g on axle %d", m, x, lim, a) end

@@ -1,6 +1,6 @@
 -- fig6_7.lua — the paper's Figs. 6 and 7: kdmin, kdmax (Eq. 11) and the peak
 -- form max F/F_S against speed (10-120 km/h) on levels A-E, seeds averaged;
--- levels C-E also with Gd(n0) at the lower bound of the class (MODEL.md 9).
+-- levels C-E also with Gd(n0) at the lower bound of the class (vrsh-model(7), THE PAPER'S RESULTS).
 -- usage: vrsh scenarios/fig6_7.lua [DIR] [--quick] [--seeds=N] [--length=M]
 -- writes kd_speed.txt/.csv/.json, fig6_*.png/.svg, fig7_*.png/.svg
 local paper = require "vrsh.paper"

@@ -3,7 +3,7 @@
 -- class's geometric mean and lower bound, 72 km/h) are cut into windows of
 -- 5 m .. 4 km and the window minima averaged; separate runs on roads of
 -- 250 m .. 2 km (plus the warm-up) check them; 1 - 1.9*DLC (what the paper's
--- kdmin values fit, MODEL.md 9) is drawn beside.
+-- kdmin values fit, vrsh-model(7), THE PAPER'S RESULTS) is drawn beside.
 -- usage: vrsh scenarios/kdmin_length.lua [DIR] [--quick]
 -- writes kdmin_length.txt/.csv/.json, kdmin_length.png/.svg and one picture per
 -- level (kdmin_length_C.png, ..._C_lower.png, ...)

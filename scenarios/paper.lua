@@ -1,6 +1,6 @@
 -- paper.lua — the whole reproduction of Le Van Quynh et al. (2011) in one run
 -- (`make demo`): Fig. 5, Figs. 6-7, the safe-speed table, Fig. 8 and the
--- record-length study, then each headline number of MODEL.md 9 beside vrsh's
+-- record-length study, then each headline number of vrsh-model(7), THE PAPER'S RESULTS, beside vrsh's
 -- for Gd(n0) at the class's geometric mean and at its lower bound.
 -- usage: vrsh scenarios/paper.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
 -- Tables (txt, CSV, JSON) and plots (PNG, SVG) land in DIR (default results/paper).
@@ -30,7 +30,7 @@ local rec = timed("kdmin vs record length", paper.kdmin_length, cfg)
 
 local cmp = paper.compare(cfg, { grid = grid, safe = safe, cross = cross })
 local wall, cpu = paper.now() - wall0, os.clock() - cpu0
-local title = fmt("The paper (MODEL.md 9) beside vrsh: Gd0 at the class's geometric mean (vrsh's default) and at its\n"
+local title = fmt("The paper (vrsh-model(7), THE PAPER'S RESULTS) beside vrsh: Gd0 at the class's geometric mean (vrsh's default) and at its\n"
   .. "lower bound; diff = vrsh - paper; closer = the Gd0 that is nearer the paper.")
 local text = paper.compare_text(cmp, title)
 

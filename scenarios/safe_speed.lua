@@ -1,7 +1,7 @@
 -- safe_speed.lua — the paper's safe-speed table: the highest speed at which
 -- every axle keeps kdmin >= 0.5 and kdmax <= 1.5 on levels C, D and E, for
 -- Gd(n0) at the class's geometric mean and at its lower bound, with kdmin as
--- the minimum of the record (MODEL.md 8) and as 1 - 1.9*DLC (MODEL.md 9).
+-- the minimum of the record (vrsh-model(7), ASSESSMENT FACTORS) and as 1 - 1.9*DLC (vrsh-model(7), THE PAPER'S RESULTS).
 -- A 10 km/h grid first (one batch), then bisection to 1 km/h.
 -- usage: vrsh scenarios/safe_speed.lua [DIR] [--quick] [--seeds=N] [--length=M]
 -- writes safe_speed.txt/.csv/.json

@@ -1,4 +1,4 @@
-/* iso8608.c — ISO 8608 random profiles (MODEL.md §6.1).
+/* iso8608.c — ISO 8608 random profiles (vrsh-model(7), ISO 8608 ROADS).
  *
  * h(x) = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i x + phi_i), n_i = i dn,
  * dn = 1/Lp, Lp = N dx with N the FFT length (>= the samples of the road),

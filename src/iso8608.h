@@ -1,4 +1,4 @@
-/* iso8608.h — random road profiles after ISO 8608 (MODEL.md §6.1): one-sided
+/* iso8608.h — random road profiles after ISO 8608 (vrsh-model(7), ISO 8608 ROADS): one-sided
  * PSD Gd(n) = Gd0 (n/n0)^-w, a sum of cosines on the DFT grid evaluated by
  * inverse FFT, seeded phases, optional left/right coherence.  Plain C. */
 #ifndef VRSH_ISO8608_H

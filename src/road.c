@@ -1,5 +1,5 @@
 /* road.c — construction of a sampled two-track road and its natural cubic
- * spline (MODEL.md §6).  Evaluation itself is inline in road.h. */
+ * spline (vrsh-model(7), ROAD INPUT).  Evaluation itself is inline in road.h. */
 #include "road.h"
 #include <math.h>
 #include <stdio.h>

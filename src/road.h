@@ -1,5 +1,5 @@
 /* road.h — a two-track road profile on a uniform grid and its evaluation
- * (MODEL.md §6): natural cubic spline through the samples, value and slope of
+ * (vrsh-model(7), ROAD INPUT): natural cubic spline through the samples, value and slope of
  * each track at x in O(1) by direct index.  Plain C, no Lua. */
 #ifndef VRSH_ROAD_H
 #define VRSH_ROAD_H

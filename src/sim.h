@@ -1,5 +1,5 @@
 /* sim.h — one simulation run: integrate the model of model.h over a road at
- * constant speed, sample every out_dt, feed the §8 statistics and optionally
+ * constant speed, sample every out_dt, feed the statistics (vrsh-model(7), ASSESSMENT FACTORS) and optionally
  * record.  Reentrant and thread-safe: no globals, no Lua; the Truck and Road
  * are only read, so worker threads may share them. */
 #ifndef VRSH_SIM_H

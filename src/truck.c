@@ -1,5 +1,6 @@
-/* truck.c — parameter table with MODEL.md §3 defaults, validation, family
- * multipliers, static equilibrium (§4), axle distances (§6) and the
+/* truck.c — parameter table with vrsh-model(7), THE PAPER'S TRUCK defaults, validation, family
+ * multipliers, closed-form static loads and axle distances (vrsh-model(7), THE
+ * PAPER'S TRUCK), the truck as a description, and the
  * "did you mean" helper the bindings use for unknown names. */
 #include "truck.h"
 #include <ctype.h>

@@ -1,6 +1,6 @@
-/* truck.h — the parameters of the 5-axle tractor-semitrailer (MODEL.md §3),
- * their validation, the family multipliers, the static equilibrium (§4) and
- * the axle distances (§6).  Plain C, no Lua; a Truck is plain copyable data. */
+/* truck.h — the parameters of the 5-axle tractor-semitrailer (vrsh-model(7), THE PAPER'S TRUCK),
+ * their validation, the family multipliers, the closed-form static loads and
+ * the axle distances (vrsh-model(7), THE PAPER'S TRUCK).  Plain C, no Lua; a Truck is plain copyable data. */
 #ifndef VRSH_TRUCK_H
 #define VRSH_TRUCK_H
 #include <stddef.h>
@@ -29,7 +29,7 @@ typedef struct Truck {
 enum { TRUCK_POSITIVE = 0, TRUCK_NONNEG = 1 };
 
 typedef struct TruckParam {
-    const char *name;     /* MODEL.md §3 name */
+    const char *name;     /* vrsh-model(7), THE PAPER'S TRUCK name */
     size_t offset;        /* offsetof(Truck, name) */
     double value;         /* default */
     const char *unit;
@@ -41,7 +41,7 @@ typedef struct TruckParam {
 extern const TruckParam truck_params[];
 extern const int truck_nparams;
 
-/* Static equilibrium on a flat road (MODEL.md §4); all loads in N. */
+/* Static equilibrium on a flat road (vrsh-model(7), THE PAPER'S TRUCK); all loads in N. */
 typedef struct TruckStatic {
     double Pk;          /* kingpin load (both sides) */
     double S[3];        /* suspension loads S1, S2, S3 (both sides) */
@@ -59,7 +59,7 @@ static inline double truck_param_get(const Truck *t, int i)
 {
     return *(const double *)((const char *)t + truck_params[i].offset);
 }
-/* l5 = l9 - (l2 - l10): trailer CG -> drive pivot (derived, MODEL.md §3) */
+/* l5 = l9 - (l2 - l10): trailer CG -> drive pivot (derived, vrsh-model(7), THE PAPER'S TRUCK) */
 static inline double truck_l5(const Truck *t) { return t->l9 - (t->l2 - t->l10); }
 
 /* Is v allowed for parameter i (finite, sign rule)?  0 or -1 with err set
@@ -84,10 +84,10 @@ enum {
     PAPER_NDOF = 14, PAPER_NSTATE = 28, PAPER_NWHEEL = 10, PAPER_NAXLE = 5, PAPER_NSUSP = 6
 };
 
-/* Distances of axles 1..5 behind the front axle, m (MODEL.md §6). */
+/* Distances of axles 1..5 behind the front axle, m (vrsh-model(7), ROAD INPUT). */
 void truck_distances(const Truck *t, double d[5]);
 
-/* Family multipliers (MODEL.md §3): KT CT K C Kbs mu fd M m.  A family name
+/* Family multipliers (vrsh-model(7), THE PAPER'S TRUCK): KT CT K C Kbs mu fd M m.  A family name
  * or a single parameter name; multiplies every member by f.  0 or -1 when
  * the name is unknown. */
 int truck_scale(Truck *t, const char *family, double f);

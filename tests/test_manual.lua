@@ -54,7 +54,7 @@ test("every method of trucks, roads and results has a manual entry", function()
 end)
 
 test("the manual pages render without warnings", function()
-  local p = io.popen("groff -man -ww -z man/vrsh-lua.7 man/vrsh.1 2>&1")
+  local p = io.popen("groff -man -ww -z man/vrsh-lua.7 man/vrsh.1 man/vrsh-model.7 2>&1")
   if not p then return end
   local out = p:read("a"); p:close()
   check(out == "", "groff warns: %s", out)

@@ -1,4 +1,4 @@
--- test_reference.lua — the independent check of the model (MODEL.md §3–§8).
+-- test_reference.lua — the independent check of the model (MODEL.md, documented in vrsh-model(7)).
 -- tests/ref/model.lua (pure-Lua nonlinear model, RK4, §8 statistics) and
 -- tests/ref/linear.lua (linearised M, C, K from the geometry, frequency
 -- response, Jacobi eigenvalues) are written from MODEL.md alone.  The first
@@ -40,7 +40,7 @@ end
 -- 1. the reference against MODEL.md's numbers and against itself
 ---------------------------------------------------------------------------
 
-test("ref: undamped natural frequencies equal MODEL.md §10", function()
+test("ref: undamped natural frequencies equal vrsh-model(7), NUMERICS", function()
   local want = { 1.09, 1.54, 1.56, 2.00, 7.81, 9.37, 10.65, 11.50, 11.99,
                  13.01, 13.31, 17.60, 18.92, 20.87 }
   local f = lin.frequencies(ref.params())
@@ -51,7 +51,7 @@ test("ref: undamped natural frequencies equal MODEL.md §10", function()
   end
 end)
 
-test("ref: static loads equal MODEL.md §4 and balance forces and moments", function()
+test("ref: static loads equal vrsh-model(7), THE PAPER'S TRUCK and balance forces and moments", function()
   local p = ref.params()
   local st = ref.static(p)
   local want = { 5.23, 7.64, 7.64, 7.68, 7.68 }
@@ -141,7 +141,7 @@ test("ref: natural cubic spline: exact on lines, accurate on a sine, slope = d/d
     local hp, hm = r:eval(1, x + 1e-6), r:eval(1, x - 1e-6)
     near(s, (hp - hm) / 2e-6, 0, 1e-7, "slope vs difference")
   end
-  -- MODEL.md §6: 0 before the start, last height with slope 0 past the end
+  -- vrsh-model(7), ROAD INPUT: 0 before the start, last height with slope 0 past the end
   local h, s = r:eval(1, -3); check(h == 0 and s == 0, "x < 0: %g %g", h, s)
   h, s = r:eval(1, 1e3); check(h == L[#L] and s == 0, "past the end: %g %g", h, s)
   -- shift: a track that does not start at 0 is shifted to h(0) = 0
@@ -341,7 +341,7 @@ test("simulate: truck.new() parameters and t:static() equal the reference (§3, 
       check(cp[k] ~= nil, "t:params() lacks %s", k)
       near(cp[k], v, 1e-15, 0, k)
     end
-    for k in pairs(cp) do check(p[k] ~= nil, "t:params() has %s, not in MODEL.md §3", k) end
+    for k in pairs(cp) do check(p[k] ~= nil, "t:params() has %s, not in vrsh-model(7), THE PAPER'S TRUCK", k) end
     local st, rs = t:static(), ref.static(p)
     for w = 1, 10 do near(st.wheels[w], rs.wheels[w], 1e-12, 0, "static wheel " .. w) end
     for a = 1, 5 do near(st.axles[a], rs.axles[a], 1e-12, 0, "static axle " .. a) end

@@ -1,6 +1,6 @@
 -- test_scenarios.lua — every scenario of scenarios/ in its quick form (short
 -- roads, two speeds, few seeds): the files it writes, and its numbers against
--- expectations computed another way — the static loads of MODEL.md §4, the
+-- expectations computed another way — the static loads of vrsh-model(7), THE PAPER'S TRUCK, the
 -- C metrics against the samples, the ISO 8608 amplitude scaling (one class up
 -- doubles the profile, the lower bound divides it by sqrt 2), the safe speeds
 -- against sweep.safe_speed and direct re-runs, nested record windows.
@@ -100,12 +100,12 @@ test("paper helpers: options, crossing, comparison format", function()
   check(paper.assumed_text():find("Kk = 1e%+07") and paper.assumed_text():find("vmu = 0.01"), "assumed list")
 end)
 
-test("fig5: histories written, statistics agree with MODEL.md 4 and the C metrics", function()
+test("fig5: histories written, statistics agree with vrsh-model(7), THE PAPER'S TRUCK and the C metrics", function()
   local d = tmpdir()
   local out = scenario("fig5", d)
   files(d, { "fig5.txt", "fig5.csv", "fig5.json", "fig5_forces.csv", "fig5_axle1.png", "fig5_axle2.png",
              "fig5_axle3.png", "fig5_axle4.png" })
-  -- static wheel loads from the axle loads of MODEL.md 4 (5.23, 7.64, 7.64, 7.68 t)
+  -- static wheel loads from the axle loads of vrsh-model(7), THE PAPER'S TRUCK (5.23, 7.64, 7.64, 7.68 t)
   local axle_t = { 5.23, 7.64, 7.64, 7.68 }
   check(#out.rows == 8, "8 wheels (got %d)", #out.rows)
   for _, r in ipairs(out.rows) do
@@ -122,7 +122,7 @@ test("fig5: histories written, statistics agree with MODEL.md 4 and the C metric
   near(rows[1].t_s, 3, 0, 1e-9, "window start")
   near(rows[#rows].t_s, 5, 0, 1e-9, "window end")
   -- the values are in kN, as the header says: they average near the static
-  -- load of each wheel (MODEL.md 4)
+  -- load of each wheel (vrsh-model(7), THE PAPER'S TRUCK)
   for a = 1, 4 do
     for _, s in ipairs { "L", "R" } do
       local sum = 0
@@ -256,7 +256,7 @@ test("kdmin_length: minima fall as the record grows; the whole record's minimum 
   near(rows[2].kdmin_road, math.min(res.axles[2].kdmin, res.axles[3].kdmin), 1e-12, 0, "kdmin_road 100 m")
 end)
 
-test("paper.lua as a command: the side-by-side table against MODEL.md 9", function()
+test("paper.lua as a command: the side-by-side table against the paper's results", function()
   local d = tmpdir()
   local rc = os.execute(VRSH .. ' -q scenarios/paper.lua "' .. d .. '" --quick >"' .. d .. '/stdout" 2>"' .. d .. '/stderr"')
   check(rc == true, "exit status (stderr: %s)", readall(d .. "/stderr") or "")
@@ -275,7 +275,7 @@ test("paper.lua as a command: the side-by-side table against MODEL.md 9", functi
   end
   local txt = readall(d .. "/paper.txt")
   check(txt:find("Assumed parameters", 1, true) and txt:find("Wall time", 1, true), "notes in paper.txt")
-  check(readall(d .. "/stdout"):find("The paper (MODEL.md 9) beside vrsh", 1, true), "table printed")
+  check(readall(d .. "/stdout"):find("The paper (vrsh-model(7), THE PAPER'S RESULTS) beside vrsh", 1, true), "table printed")
   -- a usage error: status 2, the message and the usage on stderr, no traceback
   local ok, how, code = os.execute(VRSH .. ' -q scenarios/fig5.lua "' .. d .. '" --qick 2>"' .. d .. '/err2"')
   local err = readall(d .. "/err2")

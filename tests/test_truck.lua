@@ -1,8 +1,8 @@
 -- test_truck.lua — truck.new, parameters as fields, validation, families,
--- static loads (MODEL.md §3, §4, §6), computed here independently.
+-- static loads (vrsh-model(7), THE PAPER'S TRUCK, §4, §6), computed here independently.
 local g = 9.81
 
-test("defaults are MODEL.md §3", function()
+test("defaults are vrsh-model(7), THE PAPER'S TRUCK", function()
   local t = truck.new()
   near(t.M1, 4871, 0); near(t.M2, 27542, 0); near(t.KT1, 8.9665e5, 0); near(t.KT3, 1.7933e6, 0)
   near(t.C2, 2.5539e4, 0); near(t.mu2, 0.06, 0); near(t.l9, 5.057, 0); near(t.vmu, 0.01, 0)

@@ -1,4 +1,4 @@
-/* test_iso8608.c — the ISO 8608 generator (MODEL.md §6.1): power, spectrum,
+/* test_iso8608.c — the ISO 8608 generator (vrsh-model(7), ISO 8608 ROADS): power, spectrum,
  * slope, classes, coherence of the tracks, the documented random draws,
  * errors and speed.  Every expected value is computed here independently. */
 #include "ctest.h"
@@ -17,7 +17,7 @@ static double var_of(const double *h, size_t n)
     return s2 / (double)n - s * s;
 }
 
-/* closed form of §6.1 for w = 2 */
+/* closed form of vrsh-model(7), ISO 8608 ROADS, for w = 2 */
 static double sigma2_w2(double Gd0, double nmin, double nmax)
 {
     return Gd0 * 0.01 * (1.0 / nmin - 1.0 / nmax);
@@ -31,7 +31,7 @@ TEST(variance_matches_closed_form)
     s.length = 20000; s.dx = 0.1;
     char err[200];
     double want = sigma2_w2(256e-6, 0.011, 2.83);
-    NEAR(sqrt(want), 0.0152257, 1e-4, 0);            /* the number quoted in MODEL.md */
+    NEAR(sqrt(want), 0.0152257, 1e-4, 0);            /* the number quoted in vrsh-model(7) */
     for (unsigned long seed = 1; seed <= 4; seed++) {
         s.seed = seed;
         Road *r = iso8608_generate(&s, err, sizeof err);

@@ -1,4 +1,4 @@
-/* test_road.c — the sampled road and its natural cubic spline (MODEL.md §6). */
+/* test_road.c — the sampled road and its natural cubic spline (vrsh-model(7), ROAD INPUT). */
 #include "ctest.h"
 #include "road.h"
 #include <stdlib.h>

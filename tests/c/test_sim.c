@@ -1,5 +1,5 @@
 /* test_sim.c — the model and the integrator: equilibrium, natural
- * frequencies against MODEL.md §10 (K and M from finite differences of the
+ * frequencies against vrsh-model(7), NUMERICS (K and M from finite differences of the
  * right-hand side, generalized symmetric eigenproblem), symmetry, RK4
  * convergence order, lift-off and bump stops, friction, streaming
  * statistics against the record, and the default's accuracy.
@@ -24,7 +24,7 @@ static double uniform(void)   /* xorshift64*, [0, 1) */
     return (double)((rng_state * 2685821657736338717ULL) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-/* MODEL.md §6.1 by direct sum of cosines, w = 2, band 0.011..2.83, taper 20 m */
+/* vrsh-model(7), ISO 8608 ROADS by direct sum of cosines, w = 2, band 0.011..2.83, taper 20 m */
 static void iso_track(double *h, size_t n, double dx, double Gd0)
 {
     double L = (double)(n - 1) * dx, dn = 1.0 / L;
@@ -119,7 +119,7 @@ TEST(natural_frequencies)
                              13.01, 13.31, 17.60, 18.92, 20.87 };
     for (int i = 0; i < n; i++) {
         double f = sqrt(gsl_vector_get(ev, i)) / (2 * M_PI);
-        CHECK(fabs(f - want[i]) <= 0.0051, "mode %d: %.4f Hz, MODEL.md says %.2f", i + 1, f, want[i]);
+        CHECK(fabs(f - want[i]) <= 0.0051, "mode %d: %.4f Hz, vrsh-model(7) says %.2f", i + 1, f, want[i]);
     }
     gsl_eigen_gensymm_free(w);
     gsl_vector_free(ev); gsl_matrix_free(K); gsl_matrix_free(M);

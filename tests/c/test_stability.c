@@ -1,5 +1,5 @@
 /* test_stability.c — RK4's step limit from the linearised truck (stability.c)
- * against MODEL.md §10 and against RK4 itself, stepped by hand here. */
+ * against vrsh-model(7), NUMERICS and against RK4 itself, stepped by hand here. */
 #include "ctest.h"
 #include "paper.h"
 #include "stability.h"
@@ -43,14 +43,14 @@ TEST(fastest_mode_is_the_friction_of_model_md_10)
 {
     Truck t; truck_default(&t);
     Stability s = limit_of(&t);
-    /* MODEL.md §10: the fastest eigenvalue is about -1570 1/s; RK4 stable at
+    /* vrsh-model(7), NUMERICS: the fastest eigenvalue is about -1570 1/s; RK4 stable at
      * 1 ms and not at 2 ms; real axis limit 2.7853/|l| */
     NEAR(s.lambda_re, -1570, 0.01, 0);
     NEAR(s.lambda_im, 0, 0, 1e-6);
     NEAR(s.dt_max, 2.785293563 / -s.lambda_re, 1e-6, 0);
     CHECK(s.dt_max > 1e-3 && s.dt_max < 2e-3, "dt_max %g", s.dt_max);
     /* halving vmu doubles the friction's damping (about; the suspension
-     * dampers do not scale): 1 ms becomes unstable, as §10 says */
+     * dampers do not scale): 1 ms becomes unstable, as vrsh-model(7), NUMERICS says */
     t.vmu = 0.005;
     Stability h = limit_of(&t);
     CHECK(h.dt_max < 1e-3 && h.dt_max > 0.45 * s.dt_max && h.dt_max < 0.55 * s.dt_max,

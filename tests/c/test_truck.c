@@ -1,5 +1,5 @@
-/* test_truck.c — parameters, validation, families, static loads (MODEL.md
- * §3, §4) and axle distances (§6), each computed here independently. */
+/* test_truck.c — parameters, validation, families, static loads and axle
+ * distances (vrsh-model(7), THE PAPER'S TRUCK), each computed here independently. */
 #include "ctest.h"
 #include "truck.h"
 #include <string.h>
