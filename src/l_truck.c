@@ -578,6 +578,13 @@ static int truck_l_parameters(lua_State *L)
     return 1;
 }
 
+/* truck.library() -> { {name=, axles=, description=}, ... } (lua/vehicles.lua) */
+static int truck_l_library(lua_State *L)
+{
+    lib_call(L, "library", 0, 1, "truck.library");
+    return 1;
+}
+
 /* ---- methods ------------------------------------------------------------- */
 
 /* t:params() -> { name = value, ... } */
@@ -914,8 +921,9 @@ static int t_tostring(lua_State *L)
     for (int a = 0; a < v->naxle && n < sizeof buf - 16; a++)
         n += (size_t)snprintf(buf + n, sizeof buf - n, " %.2f", v->axle_FS[a] / tonne);
     if (n < sizeof buf)
-        snprintf(buf + n, sizeof buf - n, " t; %d bodies, %d DOFs, %d links, %d tyres",
-                 v->desc.nbody, v->ndof, v->nlink, v->ntyre);
+        snprintf(buf + n, sizeof buf - n, " t; %d bod%s, %d DOF%s, %d link%s, %d tyre%s",
+                 v->desc.nbody, v->desc.nbody == 1 ? "y" : "ies", v->ndof, v->ndof == 1 ? "" : "s",
+                 v->nlink, v->nlink == 1 ? "" : "s", v->ntyre, v->ntyre == 1 ? "" : "s");
     lua_pushstring(L, buf);
     return 1;
 }
@@ -934,7 +942,8 @@ static const luaL_Reg metameth[] = {
 };
 
 static const luaL_Reg truck_lib[] = {
-    { "new", truck_l_new }, { "build", truck_l_build }, { "parameters", truck_l_parameters }, { NULL, NULL }
+    { "new", truck_l_new }, { "build", truck_l_build }, { "library", truck_l_library },
+    { "parameters", truck_l_parameters }, { NULL, NULL }
 };
 
 int vrsh_open_truck(lua_State *L)
