@@ -108,12 +108,30 @@ if want(1) then
       fmt("%.0f (cpu: %.0f)", w / res.rhs_calls * 1e9, c / res.rhs_calls * 1e9))
   end
   row("1 one run", "ns per RHS alone (cpu; no loop, no statistics)", g(rhs_core.rhs_ns))
+  -- the general vehicle engine beside the hand-written 14-DOF code it
+  -- replaced (bench/paper_rhs.c), on the same states and in the same loop
+  row("1 one run", "general engine / old hand-written RHS, ns (speed ratio)", fmt("%s / %s (%.3f)",
+    g(rhs_core.rhs_ns), g(rhs_core.paper_rhs_ns), rhs_core.paper_rhs_ns / rhs_core.rhs_ns))
+  row("1 one run", "same RK4 loop, x real time: general / old (speed ratio)", fmt("%.0f / %.0f (%.3f)",
+    rhs_core.rk4_x_realtime, rhs_core.paper_rk4_x_realtime, rhs_core.rk4_x_realtime / rhs_core.paper_rk4_x_realtime))
+  row("1 one run", "build a vehicle (statics) / its RK4 stability check (cpu, us)",
+    fmt("%s / %s", g(rhs_core.build_us), g(rhs_core.stability_us)))
   row("1 one run", "  of which 10 road evaluations / 6 tanh (ns)",
     fmt("%s / %s", g(rhs_core.road10_ns), g(rhs_core.tanh6_ns)))
   row("1 one run", "ns per road evaluation, 1 km / 100 km road", fmt("%s / %s",
     g(rhs_core.road10_ns / 10), g(rhs_core.road10_long_ns / 10)))
-  row("1 one run", "fixed cost per run: RK4 stability check / a whole 0.1 s run (cpu, us)",
-    fmt("%s / %s", g(rhs_core.stability_us), g(rhs_core["run_0.1s_us"])))
+  row("1 one run", "fixed cost of a whole 0.1 s run, the limit cached (cpu, us)", g(rhs_core["run_0.1s_us"]))
+  -- every library vehicle, the same road and speed
+  for _, v in ipairs(truck.library()) do
+    local tv = truck.new(v.name)
+    for _, rec in ipairs { true, false } do
+      local w, c, res = timeit(REPS, function() return simulate(tv, R1000, { speed = 72, record = rec }) end)
+      local ndof = #res:columns() - 1 - #res.wheels - #res.suspension
+      row("1 one run", fmt("%s (%d axles, %d DOFs), x real time, %s", v.name, v.axles, ndof,
+        rec and "record on" or "record off"),
+        fmt("%.0f (cpu: %.0f)", res.duration / w, res.duration / c))
+    end
+  end
 end
 
 ---------------------------------------------------------------------------

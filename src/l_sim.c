@@ -106,7 +106,7 @@ static LResult *checkresult(lua_State *L, int idx)
 void vrsh_sim_account(lua_State *L, const SimResult *res)
 {
     /* LUA_GCSTEP with n: the collector works as if n KiB had been allocated */
-    size_t kib = res->rec.nchunks * (size_t)SIM_CHUNK * (size_t)res->rec.ncol * sizeof(double) / 1024;
+    size_t kib = res->rec.nchunks * (size_t)SIM_CHUNK_BYTES / 1024;
     if (kib > 0) lua_gc(L, LUA_GCSTEP, kib > 1048576 ? 1048576 : (int)kib);
 }
 

@@ -48,27 +48,45 @@ static inline double tyre_force(const VehUnit *U, int s, double u, double ud)
     return F > 0.0 ? F : 0.0;
 }
 
+/* the road under tyre k at x: height and slope (footprint: the mean and its rate) */
+static inline void tyre_road(const Vehicle *v, const Road *r, int k, double x, double *h, double *dh)
+{
+    double L = v->tL[k];
+    if (L > 0.0) {
+        double h1, h2, s;
+        *h = road_integral(r, v->ttrack[k], x - 0.5 * L, x + 0.5 * L) / L;
+        road_eval(r, v->ttrack[k], x + 0.5 * L, &h2, &s);
+        road_eval(r, v->ttrack[k], x - 0.5 * L, &h1, &s);
+        *dh = (h2 - h1) / L;
+    } else {
+        road_eval(r, v->ttrack[k], x, h, dh);
+    }
+}
+
 void model_road(const Model *m, double t, ModelRoad *in)
 {
     const Vehicle *v = m->veh;
     double vt = m->v * t;
-    for (int k = 0; k < v->ntyre; k++) {
-        double x = vt - v->toff[k], h = 0.0, dh = 0.0;
-        if (m->road) {
-            double L = v->tL[k];
-            if (L > 0.0) {
-                /* the mean over the footprint, and its rate */
-                double h1, h2, s;
-                h = road_integral(m->road, v->ttrack[k], x - 0.5 * L, x + 0.5 * L) / L;
-                road_eval(m->road, v->ttrack[k], x + 0.5 * L, &h2, &s);
-                road_eval(m->road, v->ttrack[k], x - 0.5 * L, &h1, &s);
-                dh = (h2 - h1) / L;
-            } else {
-                road_eval(m->road, v->ttrack[k], x, &h, &dh);
+    if (!m->road) {
+        for (int k = 0; k < v->ntyre; k++) in->r[k] = in->rd[k] = 0.0;
+        return;
+    }
+    for (int u = 0; u < v->ntunit; u++) {
+        int k = v->tu[u].e;
+        double x = vt - v->toff[k], h[2], dh[2];
+        if (v->tu[u].pair && v->tL[k] == 0.0) {
+            /* a mirror pair: one x, the two tracks (ttrack[k] and the other) */
+            road_eval2(m->road, x, &h[0], &dh[0], &h[1], &dh[1]);
+            int s = v->ttrack[k];
+            in->r[k] = h[s]; in->rd[k] = m->v * dh[s];
+            in->r[k + 1] = h[1 - s]; in->rd[k + 1] = m->v * dh[1 - s];
+        } else {
+            for (int j = 0; j <= v->tu[u].pair; j++) {
+                tyre_road(v, m->road, k + j, x, &h[0], &dh[0]);
+                in->r[k + j] = h[0];
+                in->rd[k + j] = m->v * dh[0];
             }
         }
-        in->r[k] = h;
-        in->rd[k] = m->v * dh;
     }
 }
 

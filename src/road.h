@@ -76,6 +76,27 @@ static inline void road_eval(const Road *r, int side, double x, double *h, doubl
     *dh = b + t * (2.0 * c2 + t * 3.0 * c3);
 }
 
+/* Height and slope of both tracks at one x (as road_eval twice, sharing
+ * the interval lookup). */
+static inline void road_eval2(const Road *r, double x, double *h0, double *dh0, double *h1, double *dh1)
+{
+    if (!(x > 0.0)) { *h0 = *dh0 = *h1 = *dh1 = 0.0; return; }
+    double u = x * r->inv_dx;
+    if (u >= (double)(r->n - 1)) {
+        *h0 = r->h[0][r->n - 1]; *h1 = r->h[1][r->n - 1]; *dh0 = *dh1 = 0.0;
+        return;
+    }
+    size_t i = (size_t)u;
+    double d = r->dx, t = (u - (double)i) * d;
+    for (int s = 0; s < 2; s++) {
+        const double *y = r->h[s] + i, *m = r->m[s] + i;
+        double b = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
+        double c2 = 0.5 * m[0], c3 = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
+        double hh = y[0] + t * (b + t * (c2 + t * c3)), dd = b + t * (2.0 * c2 + t * 3.0 * c3);
+        if (s == 0) { *h0 = hh; *dh0 = dd; } else { *h1 = hh; *dh1 = dd; }
+    }
+}
+
 /* Integral of track `side` over [a, b] (a <= b), m^2: the exact integral
  * of the spline, 0 before the start and the last height past the end (as
  * road_eval).  Cost grows with (b - a) / dx. */

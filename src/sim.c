@@ -20,7 +20,7 @@
 
 #define POLL_EVERY 100
 #define BLOWUP 1e6
-#define CHUNK_ALIGN ((size_t)2 << 20)
+#define CHUNK_ALIGN ((size_t)SIM_CHUNK_BYTES)
 #define MAX_WORK 1e9        /* samples per run */
 
 const char *const sim_method_names[SIM_NMETHODS] = { "rk4", "rkf45", "rkck", "rk8pd" };
@@ -62,7 +62,7 @@ typedef struct Run {
 static int record_row(SimRecord *r, const Run *run, double t, const double *FT, const double *D, const double *y)
 {
     size_t ncol = (size_t)r->ncol;
-    if (r->n == r->nchunks * SIM_CHUNK) {
+    if (r->n == r->nchunks * r->chunk_rows) {
         if (r->nchunks == r->cap) {
             size_t cap = r->cap ? 2 * r->cap : 16;
             double **c = realloc(r->chunk, cap * sizeof *c);
@@ -70,17 +70,18 @@ static int record_row(SimRecord *r, const Run *run, double t, const double *FT, 
             r->chunk = c;
             r->cap = cap;
         }
-        /* one chunk fits one 2 MiB huge page: page faults on first touch
+        /* one chunk is one 2 MiB huge page: page faults on first touch
          * otherwise cost as much as the integration (measured in a VM) */
+        size_t bytes = SIM_CHUNK_BYTES;
         void *c = NULL;
-        if (posix_memalign(&c, CHUNK_ALIGN, (size_t)SIM_CHUNK * ncol * sizeof(double)) != 0) return -1;
+        if (posix_memalign(&c, CHUNK_ALIGN, bytes) != 0) return -1;
 #ifdef MADV_HUGEPAGE
-        madvise(c, CHUNK_ALIGN, MADV_HUGEPAGE);
+        madvise(c, bytes, MADV_HUGEPAGE);
 #endif
         r->chunk[r->nchunks] = c;
         r->nchunks++;
     }
-    double *row = r->chunk[r->n / SIM_CHUNK] + (r->n % SIM_CHUNK) * ncol;
+    double *row = r->chunk[r->n / r->chunk_rows] + (r->n % r->chunk_rows) * ncol;
     row[0] = t;
     memcpy(row + 1, FT, (size_t)run->ntyre * sizeof(double));
     memcpy(row + 1 + run->ntyre, D, (size_t)run->nsusp * sizeof(double));
@@ -365,6 +366,7 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
 
     Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0 };
     res->rec.ncol = ncol;
+    res->rec.chunk_rows = SIM_CHUNK_BYTES / ((size_t)ncol * sizeof(double));
     res->veh = veh;
     res->nwheel = veh->ntyre;
     res->naxle = veh->naxle;

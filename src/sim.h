@@ -42,18 +42,19 @@ void sim_options_default(SimOptions *o);
 
 /* The record: one row per sample of ncol = vehicle_ncol() columns (named
  * by vehicle_column): t, the tyre forces (N), the suspension compressions
- * (m), the coordinates (m, rad).  Rows live in chunks of SIM_CHUNK so growth
- * never copies. */
-enum { SIM_CHUNK = 8192 };
+ * (m), the coordinates (m, rad).  Rows live in chunks of SIM_CHUNK_BYTES
+ * (one 2 MiB huge page: chunk_rows rows each) so growth never copies. */
+enum { SIM_CHUNK_BYTES = 2 << 20 };
 typedef struct SimRecord {
     size_t n;               /* rows */
     int ncol;
+    size_t chunk_rows;      /* rows per chunk */
     size_t nchunks, cap;    /* chunks in use / allocated slots */
-    double **chunk;         /* chunk[i]: SIM_CHUNK rows of ncol */
+    double **chunk;         /* chunk[i]: chunk_rows rows of ncol */
 } SimRecord;
 static inline double sim_record_get(const SimRecord *r, size_t row, int col)
 {
-    return r->chunk[row / SIM_CHUNK][(row % SIM_CHUNK) * (size_t)r->ncol + (size_t)col];
+    return r->chunk[row / r->chunk_rows][(row % r->chunk_rows) * (size_t)r->ncol + (size_t)col];
 }
 
 typedef struct SimResult {

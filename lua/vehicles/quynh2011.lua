@@ -1,5 +1,5 @@
 -- lua/vehicles/quynh2011.lua — the paper's 5-axle tractor-semitrailer (the C
--- parameter table of src/truck.c; MODEL.md).  truck.new("quynh2011") is truck.new().
+-- parameter table of src/truck.c; vrsh-model(7)).  truck.new("quynh2011") is truck.new().
 -- Static axle loads with the defaults (vrsh-model(7), THE PAPER'S TRUCK): 5.23 / 7.64 / 7.64 / 7.68 / 7.68 t,
 -- 35.87 t in all.
 return {

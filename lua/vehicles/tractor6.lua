@@ -1,7 +1,7 @@
 -- lua/vehicles/tractor6.lua — a 6-axle tractor-semitrailer at 40 t gross: a
 -- 6x4 tractor (steer axle on leaf springs with friction; a drive tandem of two
 -- independent axles on air springs) and a semitrailer on a tridem of three
--- independent axles on air springs (low friction, dampers, bump stops;
+-- independent axles on air springs (no Coulomb friction, dampers, bump stops;
 -- wide-base single tyres), joined by a fifth wheel (the link pair kL/kR of
 -- vrsh-model(7), THE PAPER'S TRUCK).  Tractor and trailer each rest on more supports than
 -- equilibrium fixes: the statics are indeterminate and the loads are those the
@@ -26,7 +26,7 @@ return {
   name = "tractor6",
   description = "6-axle tractor-semitrailer, 40 t gross: 6x4 tractor (leaf steer axle, air-sprung drive tandem), "
     .. "semitrailer on an air-sprung tridem",
-  source = "the steer-spring friction, tractor tyres and fifth wheel after Le Van Quynh et al. 2011 (Tab. 1, MODEL.md), "
+  source = "the steer-spring friction, tractor tyres and fifth wheel after Le Van Quynh et al. 2011 (Tab. 1, vrsh-model(7)), "
     .. "the rest representative, axle loads within Council Directive 96/53/EC",
   params = {
     -- name,  default,   unit,     meaning,                                         source[, rule]
@@ -51,16 +51,16 @@ return {
     { "K1",   3.0e5,     "N/m",    "steer leaf-spring stiffness per side",          "representative (stiffer than the paper's K1, for a level tractor)" },
     { "C1",   1.2e4,     "N s/m",  "steer damping per side",                        "representative (about 0.2 of critical)", ">=0" },
     { "mu1",  0.05,      "-",      "steer leaf-spring friction coefficient",        "Le Van Quynh et al. 2011, Tab. 1 (mu1)", ">=0" },
-    { "fd1",  0.08,      "m",      "steer jounce clearance before the bump stop",   "representative (the paper's truck's assumed fd1, MODEL.md)" },
-    { "Kbs1", 3.0e6,     "N/m",    "steer bump-stop stiffness per side",            "representative (10 x K1, as MODEL.md assumes)", ">=0" },
+    { "fd1",  0.08,      "m",      "steer jounce clearance before the bump stop",   "representative (the paper's truck's assumed fd1, vrsh-model(7))" },
+    { "Kbs1", 3.0e6,     "N/m",    "steer bump-stop stiffness per side",            "representative (10 x K1, as vrsh-model(7) assumes for the paper's truck)", ">=0" },
     { "K2",   3.0e5,     "N/m",    "air-spring stiffness per side, axle 2",         "representative" },
     { "C2",   1.5e4,     "N s/m",  "damping per side, axle 2",                      "representative (about 0.25 of critical)", ">=0" },
-    { "mu2",  0.01,      "-",      "friction coefficient, axle 2 (bushings)",       "representative (air suspension: little friction)", ">=0" },
+    { "mu2",  0,         "-",      "friction coefficient, axle 2",                  "representative (air springs: no interleaf friction; the small friction of the bushings is left out)", ">=0" },
     { "fd2",  0.07,      "m",      "jounce clearance before the bump stop, axle 2", "representative" },
     { "Kbs2", 3.0e6,     "N/m",    "bump-stop stiffness per side, axle 2",          "representative (10 x K2)", ">=0" },
     { "K3",   3.0e5,     "N/m",    "air-spring stiffness per side, axle 3",         "representative" },
     { "C3",   1.5e4,     "N s/m",  "damping per side, axle 3",                      "representative (about 0.25 of critical)", ">=0" },
-    { "mu3",  0.01,      "-",      "friction coefficient, axle 3 (bushings)",       "representative (air suspension: little friction)", ">=0" },
+    { "mu3",  0,         "-",      "friction coefficient, axle 3",                  "representative (air springs: no interleaf friction; the small friction of the bushings is left out)", ">=0" },
     { "fd3",  0.07,      "m",      "jounce clearance before the bump stop, axle 3", "representative" },
     { "Kbs3", 3.0e6,     "N/m",    "bump-stop stiffness per side, axle 3",          "representative (10 x K3)", ">=0" },
     { "KT1",  8.9665e5,  "N/m",    "steer tyre stiffness per side (single tyre)",   "Le Van Quynh et al. 2011, Tab. 1 (KT1)" },
@@ -70,13 +70,13 @@ return {
     { "KT3",  1.7933e6,  "N/m",    "axle 3 tyre stiffness per side (dual pair)",    "Le Van Quynh et al. 2011, Tab. 1 (KT3)" },
     { "CT3",  2.414e3,   "N s/m",  "axle 3 tyre damping per side",                  "Le Van Quynh et al. 2011, Tab. 1 (CT3)", ">=0" },
     -- fifth wheel
-    { "Kk",   1.0e7,     "N/m",    "fifth-wheel vertical stiffness per side",       "representative (the paper's truck's assumed Kk, MODEL.md)" },
-    { "Ck",   5.0e4,     "N s/m",  "fifth-wheel damping per side",                  "representative (the paper's truck's assumed Ck, MODEL.md)", ">=0" },
-    { "bk",   0.5,       "m",      "fifth-wheel half-width",                        "representative (the paper's truck's assumed bk, MODEL.md)" },
+    { "Kk",   1.0e7,     "N/m",    "fifth-wheel vertical stiffness per side",       "representative (the paper's truck's assumed Kk, vrsh-model(7))" },
+    { "Ck",   5.0e4,     "N s/m",  "fifth-wheel damping per side",                  "representative (the paper's truck's assumed Ck, vrsh-model(7))", ">=0" },
+    { "bk",   0.5,       "m",      "fifth-wheel half-width",                        "representative (the paper's truck's assumed bk, vrsh-model(7))" },
     -- semitrailer
     { "M2",   28750,     "kg",     "semitrailer sprung mass (with payload)",        "representative (40 t gross, the 96/53/EC limit)" },
     { "Isy",  4.5e5,     "kg m^2", "semitrailer pitch inertia",                     "representative (cf. the paper's assumed 4.0e5 for 27.5 t)" },
-    { "Isx",  3.0e4,     "kg m^2", "semitrailer roll inertia",                      "representative (the paper's assumed Isx, MODEL.md)" },
+    { "Isx",  3.0e4,     "kg m^2", "semitrailer roll inertia",                      "representative (the paper's assumed Isx, vrsh-model(7))" },
     { "mA4",  700,       "kg",     "trailer axle 4 with wheels and brakes",         "representative" },
     { "mA5",  700,       "kg",     "trailer axle 5 with wheels and brakes",         "representative" },
     { "mA6",  700,       "kg",     "trailer axle 6 with wheels and brakes",         "representative" },
@@ -94,9 +94,9 @@ return {
     { "C4",   1.5e4,     "N s/m",  "damping per side, axle 4",                      "representative (about 0.25 of critical)", ">=0" },
     { "C5",   1.5e4,     "N s/m",  "damping per side, axle 5",                      "representative (about 0.25 of critical)", ">=0" },
     { "C6",   1.5e4,     "N s/m",  "damping per side, axle 6",                      "representative (about 0.25 of critical)", ">=0" },
-    { "mu4",  0.01,      "-",      "friction coefficient, axle 4 (bushings)",       "representative (air suspension: little friction)", ">=0" },
-    { "mu5",  0.01,      "-",      "friction coefficient, axle 5 (bushings)",       "representative (air suspension: little friction)", ">=0" },
-    { "mu6",  0.01,      "-",      "friction coefficient, axle 6 (bushings)",       "representative (air suspension: little friction)", ">=0" },
+    { "mu4",  0,         "-",      "friction coefficient, axle 4",                  "representative (air springs: no interleaf friction; the small friction of the bushings is left out)", ">=0" },
+    { "mu5",  0,         "-",      "friction coefficient, axle 5",                  "representative (air springs: no interleaf friction; the small friction of the bushings is left out)", ">=0" },
+    { "mu6",  0,         "-",      "friction coefficient, axle 6",                  "representative (air springs: no interleaf friction; the small friction of the bushings is left out)", ">=0" },
     { "fd4",  0.07,      "m",      "jounce clearance before the bump stop, axle 4", "representative" },
     { "fd5",  0.07,      "m",      "jounce clearance before the bump stop, axle 5", "representative" },
     { "fd6",  0.07,      "m",      "jounce clearance before the bump stop, axle 6", "representative" },
