@@ -509,3 +509,16 @@ test("scenarios/vehicles.lua --quick", function()
   end
   check(files["vehicles.txt"]:find("tractor6", 1, true) and files["vehicles.txt"]:find("ESAL", 1, true), "vehicles.txt")
 end)
+
+test("the manual lists every library vehicle and parameter (tools/vehicles-man.lua)", function()
+  local gen = dofile("tools/vehicles-man.lua")
+  local f = assert(io.open("man/vrsh-lua.7", "rb")); local man = f:read("a"); f:close()
+  local a, b = man:find(gen.BEGIN, 1, true), man:find(gen.END, 1, true)
+  check(a and b, "markers of the generated subsection missing")
+  local have = man:sub(a, b + #gen.END)
+  check(have == gen.page(), "man/vrsh-lua.7 'Library vehicles' is out of date: run vrsh tools/vehicles-man.lua --write")
+  for _, n in ipairs(V.names()) do
+    local s = V.spec(n)
+    for _, p in ipairs(s.params) do check(have:find(".BR " .. p.name .. " ", 1, true), "%s.%s not in the manual", n, p.name) end
+  end
+end)
