@@ -554,6 +554,9 @@ static int truck_l_new(lua_State *L)
 /* truck.build(desc) */
 static int truck_l_build(lua_State *L)
 {
+    if (!lua_istable(L, 1))
+        return luaL_error(L, "truck.build: the description must be a table (got %s)", luaL_typename(L, 1));
+    lua_settop(L, 1);
     VehDesc *d = scratch_desc(L);
     read_desc(L, 1, d, "truck.build");
     LTruck *t = newtruck(L, KIND_BUILT);
