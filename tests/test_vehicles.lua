@@ -162,7 +162,8 @@ test("truck.build: the description's types are checked before the rules", functi
   fails("truck.build: bodies must be a list", truck.build, d)
   d = truck.new("rigid2"):describe(); d.bodies[1].name = string.rep("x", 40)
   fails("truck.build: bodies%[1%].-: name must be a name of at most 31 characters", truck.build, d)
-  fails("truck.build: the description must be a table %(got nil%)", truck.build)
+  fails("truck.build: the description must be a table %(got no value%)", truck.build)
+  fails("truck.build: the description must be a table %(got number%)", truck.build, 5)
   d = truck.new("rigid2"):describe(); d.tyres[1].k = 0 / 0
   fails("truck.build: tyres%[1%] %('1L'%): k must be a finite number %(got nan%)", truck.build, d)
 end)
