@@ -29,6 +29,7 @@ int vrsh_openlibs(lua_State *L)
 {
     luaL_openlibs(L);
     vrsh_open_truck(L);
+    vrsh_open_linear(L);
     vrsh_open_road(L);
     vrsh_open_sim(L);
     vrsh_open_batch(L);

@@ -822,6 +822,20 @@ static const luaL_Reg meth[] = {
     { "distances", t_distances }, { "copy", t_copy }, { "describe", t_describe }, { NULL, NULL }
 };
 
+/* a method another binding added to the metatable's __methods: pushed, 1 */
+static int other_method(lua_State *L, const char *k)
+{
+    luaL_getmetatable(L, TRUCK_MT);
+    if (lua_getfield(L, -1, "__methods") != LUA_TTABLE) { lua_pop(L, 2); return 0; }
+    if (lua_getfield(L, -1, k) == LUA_TFUNCTION) {        /* stack: mt, methods, f */
+        lua_replace(L, -3);
+        lua_pop(L, 1);
+        return 1;
+    }
+    lua_pop(L, 3);
+    return 0;
+}
+
 /* t.name: a method, a parameter, or l5 */
 static int t_index(lua_State *L)
 {
@@ -829,6 +843,7 @@ static int t_index(lua_State *L)
     const char *k = luaL_checkstring(L, 2);
     for (const luaL_Reg *m = meth; m->name; m++)
         if (strcmp(m->name, k) == 0) { lua_pushcfunction(L, m->func); return 1; }
+    if (other_method(L, k)) return 1;                     /* t:modes, t:frf (l_linear.c) */
     if (t->kind == KIND_LIBRARY) {
         lua_getiuservalue(L, 1, 1);
         lua_getfield(L, -1, "values");
@@ -858,6 +873,7 @@ static int t_newindex(lua_State *L)
     const char *k = luaL_checkstring(L, 2);
     for (const luaL_Reg *m = meth; m->name; m++)
         if (strcmp(m->name, k) == 0) return luaL_error(L, "truck: '%s' is a method, not a parameter", k);
+    if (other_method(L, k)) return luaL_error(L, "truck: '%s' is a method, not a parameter", k);
     if (t->kind == KIND_LIBRARY) {
         lib_values_copy(L, 1);
         int vals = lua_gettop(L);

@@ -10,6 +10,7 @@
 /* openers: each leaves nothing on the stack and sets its globals */
 int vrsh_open_truck(lua_State *L);   /* l_truck.c: global `truck`            */
 int vrsh_open_road(lua_State *L);    /* l_road.c:  global `road`             */
+int vrsh_open_linear(lua_State *L); /* l_linear.c: t:modes, t:frf, global `spectral` */
 int vrsh_open_sim(lua_State *L);     /* l_sim.c:   global `simulate`, results */
 int vrsh_open_batch(lua_State *L);   /* l_batch.c: global `simulate_batch` */
 
