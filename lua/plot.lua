@@ -338,4 +338,60 @@ function M.series(res, names, o)
   return M.curves(opts)
 end
 
+-- plot.frf{t1, t2, ..., speed=, output=, which=, input=, fmin=, fmax=, n=,
+--          friction=, phase=, file=, labels=, title=, size=, print=}: the
+-- magnitude of the wheel or axle force response (t:frf) against frequency,
+-- log axes; phase = true draws the phase too (a second file, NAME_phase.EXT)
+local known_frf = { speed = 1, output = 1, which = 1, input = 1, fmin = 1, fmax = 1, n = 1, friction = 1, phase = 1,
+  file = 1, labels = 1, title = 1, size = 1, print = 1 }
+function M.frf(o)
+  local fname = "plot.frf"
+  if type(o) ~= "table" then error(fmt("%s: argument must be a table {truck, ..., speed = km/h} (got %s)", fname, type(o)), 2) end
+  for k in pairs(o) do
+    if type(k) ~= "number" and not known_frf[k] then
+      local names = {}
+      for n in pairs(known_frf) do names[#names + 1] = n end
+      table.sort(names)
+      error(fmt("%s: unknown option '%s' (options: %s)", fname, tostring(k), concat(names, " ")), 2)
+    end
+  end
+  if #o == 0 then error(fmt("%s: give at least one truck: plot.frf{t, speed = 72}", fname), 2) end
+  if type(o.speed) ~= "number" then error(fmt("%s: option 'speed' (km/h) is required", fname), 2) end
+  local output = o.output or "axles"
+  local mag, ph = {}, {}
+  for i, t in ipairs(o) do
+    local ok, h = pcall(function()
+      return t:frf { speed = o.speed, output = output, input = o.input, fmin = o.fmin or 0.5, fmax = o.fmax or 30,
+                     n = o.n or 300, friction = o.friction }
+    end)
+    if not ok then error(fmt("%s: truck %d: %s", fname, i, tostring(h):gsub("^[^:]*:%d+: ", "")), 2) end
+    local list = h[output]
+    local which = o.which
+    if which == nil then
+      which = {}
+      for k, e in ipairs(list) do if output == "axles" or e.side == "L" then which[#which + 1] = k end end
+    end
+    local label = o.labels and o.labels[i] or (#o > 1 and ("truck " .. i) or nil)
+    for _, k in ipairs(which) do
+      local e = list[k]
+      if not e then error(fmt("%s: truck %d has no %s %s (option 'which')", fname, i, output == "axles" and "axle" or "wheel", tostring(k)), 2) end
+      local title = (label and (label .. ", ") or "") .. (output == "axles" and "axle " or "wheel ") .. e.name
+      local c, p = { x = h.f, y = {}, title = title }, { x = h.f, y = {}, title = title }
+      for j, m in ipairs(e.mag) do c.y[j] = m / 1000; p.y[j] = e.phase[j] * 180 / math.pi end
+      mag[#mag + 1], ph[#ph + 1] = c, p
+    end
+  end
+  local common = { file = o.file, size = o.size, print = o.print, style = "lines", logx = true,
+    xrange = { o.fmin or 0.5, o.fmax or 30 },
+    xlabel = "frequency (Hz)" }
+  local function with(t) local c = {}; for k, v in pairs(common) do c[k] = v end; for k, v in pairs(t) do c[k] = v end; return c end
+  local r = M.curves(with { curves = mag, logy = true, ylabel = "force per road height (kN/m)",
+    title = o.title or fmt("wheel force response at %g km/h (%s input)", o.speed, o.input or "both") })
+  if not o.phase then return r end
+  local pfile = o.file and (o.file:gsub("(%.%w+)$", "_phase%1"))
+  local rp = M.curves(with { curves = ph, file = pfile, ylabel = "phase (deg)", yrange = { -180, 180 },
+    title = (o.title or fmt("wheel force response at %g km/h", o.speed)) .. ", phase" })
+  return r, rp
+end
+
 return M
