@@ -20,7 +20,6 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
-#include <gsl/gsl_permutation.h>
 
 /* K and C (n x n, row-major, zeroed by the caller) and the mass diagonal */
 static void assemble(const Vehicle *v, int friction, double *K, double *C, double *M)
@@ -204,17 +203,75 @@ typedef struct Frf {
     const Vehicle *v;
     size_t n;
     double *K, *C, *M;
-    gsl_matrix_complex *A;
-    gsl_vector_complex *b[2];
-    gsl_permutation *p;
+    double *Ar, *Ai;             /* n x n */
+    double *br, *bi;             /* two right-hand sides, n x 2 */
 } Frf;
 
 static void frf_free(Frf *w)
 {
-    free(w->K); free(w->C); free(w->M);
-    if (w->A) gsl_matrix_complex_free(w->A);
-    for (int s = 0; s < 2; s++) if (w->b[s]) gsl_vector_complex_free(w->b[s]);
-    if (w->p) gsl_permutation_free(w->p);
+    free(w->K); free(w->C); free(w->M); free(w->Ar); free(w->br);
+}
+
+/* Solve A X = B in place (A n x n row-major, B n x 2; real and imaginary
+ * parts apart) by Gaussian elimination with partial pivoting (on |re| +
+ * |im|).  The response of a 14-DOF truck at one frequency is a 14 x 14
+ * complex system, where the call overheads of a general LU (GSL's CBLAS)
+ * and C99 complex arithmetic's NaN handling cost several times the
+ * arithmetic.  -1 when a pivot vanishes. */
+static int csolve2(size_t n, double *Ar, double *Ai, double *Br, double *Bi)
+{
+    for (size_t c = 0; c < n; c++) {
+        size_t p = c;
+        double big = fabs(Ar[c * n + c]) + fabs(Ai[c * n + c]);
+        for (size_t r = c + 1; r < n; r++) {
+            double x = fabs(Ar[r * n + c]) + fabs(Ai[r * n + c]);
+            if (x > big) { big = x; p = r; }
+        }
+        if (!(big > 0.0) || !isfinite(big)) return -1;
+        if (p != c) {
+            for (size_t j = c; j < n; j++) {
+                double s = Ar[c * n + j]; Ar[c * n + j] = Ar[p * n + j]; Ar[p * n + j] = s;
+                s = Ai[c * n + j]; Ai[c * n + j] = Ai[p * n + j]; Ai[p * n + j] = s;
+            }
+            for (int s = 0; s < 2; s++) {
+                double x = Br[2 * c + s]; Br[2 * c + s] = Br[2 * p + s]; Br[2 * p + s] = x;
+                x = Bi[2 * c + s]; Bi[2 * c + s] = Bi[2 * p + s]; Bi[2 * p + s] = x;
+            }
+        }
+        double pr = Ar[c * n + c], pi = Ai[c * n + c], d = pr * pr + pi * pi;
+        double ir = pr / d, ii = -pi / d;                  /* 1 / pivot */
+        for (size_t r = c + 1; r < n; r++) {
+            double ar = Ar[r * n + c], ai = Ai[r * n + c];
+            if (ar == 0.0 && ai == 0.0) continue;
+            double fr = ar * ir - ai * ii, fi = ar * ii + ai * ir;
+            double *xr = Ar + r * n, *xi = Ai + r * n;
+            const double *yr = Ar + c * n, *yi = Ai + c * n;
+            for (size_t j = c + 1; j < n; j++) {
+                xr[j] -= fr * yr[j] - fi * yi[j];
+                xi[j] -= fr * yi[j] + fi * yr[j];
+            }
+            for (int s = 0; s < 2; s++) {
+                double br = Br[2 * c + s], bi = Bi[2 * c + s];
+                Br[2 * r + s] -= fr * br - fi * bi;
+                Bi[2 * r + s] -= fr * bi + fi * br;
+            }
+        }
+    }
+    for (size_t c = n; c-- > 0;) {
+        double pr = Ar[c * n + c], pi = Ai[c * n + c], d = pr * pr + pi * pi;
+        double ir = pr / d, ii = -pi / d;
+        for (int s = 0; s < 2; s++) {
+            double sr = Br[2 * c + s], si = Bi[2 * c + s];
+            for (size_t j = c + 1; j < n; j++) {
+                double ar = Ar[c * n + j], ai = Ai[c * n + j], xr = Br[2 * j + s], xi = Bi[2 * j + s];
+                sr -= ar * xr - ai * xi;
+                si -= ar * xi + ai * xr;
+            }
+            Br[2 * c + s] = sr * ir - si * ii;
+            Bi[2 * c + s] = sr * ii + si * ir;
+        }
+    }
+    return 0;
 }
 
 static int frf_init(Frf *w, const Vehicle *v, int friction, char *err, size_t errlen)
@@ -226,15 +283,15 @@ static int frf_init(Frf *w, const Vehicle *v, int friction, char *err, size_t er
     w->K = calloc(n * n, sizeof(double));
     w->C = calloc(n * n, sizeof(double));
     w->M = calloc(n, sizeof(double));
-    w->A = gsl_matrix_complex_alloc(n, n);
-    w->b[0] = gsl_vector_complex_alloc(n);
-    w->b[1] = gsl_vector_complex_alloc(n);
-    w->p = gsl_permutation_alloc(n);
-    if (!w->K || !w->C || !w->M || !w->A || !w->b[0] || !w->b[1] || !w->p) {
+    w->Ar = malloc(2 * n * n * sizeof(double));
+    w->br = malloc(4 * n * sizeof(double));
+    if (!w->K || !w->C || !w->M || !w->Ar || !w->br) {
         frf_free(w);
         snprintf(err, errlen, "out of memory");
         return -1;
     }
+    w->Ai = w->Ar + n * n;
+    w->bi = w->br + 2 * n;
     assemble(v, friction, w->K, w->C, w->M);
     return 0;
 }
@@ -244,40 +301,32 @@ static int frf_at(Frf *w, double f, double speed, double complex *HL, double com
     const Vehicle *v = w->v;
     const size_t n = w->n;
     double om = 2.0 * M_PI * f, k = om / speed;
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < n; j++)
-            gsl_matrix_complex_set(w->A, i, j, gsl_complex_rect(w->K[i * n + j] - (i == j ? om * om * w->M[i] : 0.0),
-                                                                om * w->C[i * n + j]));
-    int sgn;
-    if (gsl_linalg_complex_LU_decomp(w->A, w->p, &sgn) != GSL_SUCCESS) {
+    /* A = K - w^2 M + i w C */
+    for (size_t i = 0; i < n * n; i++) { w->Ar[i] = w->K[i]; w->Ai[i] = om * w->C[i]; }
+    for (size_t i = 0; i < n; i++) w->Ar[i * n + i] -= om * om * w->M[i];
+    double complex R[VEH_MAXTYRE], Z[VEH_MAXTYRE];
+    for (size_t i = 0; i < 2 * n; i++) w->br[i] = w->bi[i] = 0.0;
+    for (int t = 0; t < v->ntyre; t++) {
+        double ph = -k * v->toff[t], ff = footprint_filter(k, v->tL[t]);
+        R[t] = (cos(ph) + I * sin(ph)) * ff;
+        Z[t] = v->tk[t] + I * om * v->tc[t];
+        double complex in = Z[t] * R[t];
+        for (int q = 0; q < v->tnt[t]; q++) {
+            size_t ix = 2 * (size_t)v->tdof[t][q] + (size_t)v->ttrack[t];
+            w->br[ix] += v->tcoef[t][q] * creal(in);
+            w->bi[ix] += v->tcoef[t][q] * cimag(in);
+        }
+    }
+    if (csolve2(n, w->Ar, w->Ai, w->br, w->bi) != 0) {
         snprintf(err, errlen, "the dynamic stiffness is singular at %g Hz", f);
         return -1;
     }
-    double complex R[VEH_MAXTYRE], Z[VEH_MAXTYRE];
-    for (int s = 0; s < 2; s++) gsl_vector_complex_set_zero(w->b[s]);
-    for (int t = 0; t < v->ntyre; t++) {
-        R[t] = cexp(-I * k * v->toff[t]) * footprint_filter(k, v->tL[t]);
-        Z[t] = v->tk[t] + I * om * v->tc[t];
-        double complex in = Z[t] * R[t];
-        gsl_vector_complex *b = w->b[v->ttrack[t]];
-        for (int a = 0; a < v->tnt[t]; a++) {
-            size_t d = (size_t)v->tdof[t][a];
-            gsl_complex z = gsl_vector_complex_get(b, d);
-            double complex x = GSL_REAL(z) + I * GSL_IMAG(z) + v->tcoef[t][a] * in;
-            gsl_vector_complex_set(b, d, gsl_complex_rect(creal(x), cimag(x)));
-        }
-    }
-    for (int s = 0; s < 2; s++)
-        if (gsl_linalg_complex_LU_svx(w->A, w->p, w->b[s]) != GSL_SUCCESS) {
-            snprintf(err, errlen, "the response could not be solved at %g Hz", f);
-            return -1;
-        }
     for (int t = 0; t < v->ntyre; t++) {
         double complex xi[2] = { 0.0, 0.0 };
         for (int s = 0; s < 2; s++)
-            for (int a = 0; a < v->tnt[t]; a++) {
-                gsl_complex z = gsl_vector_complex_get(w->b[s], (size_t)v->tdof[t][a]);
-                xi[s] += v->tcoef[t][a] * (GSL_REAL(z) + I * GSL_IMAG(z));
+            for (int q = 0; q < v->tnt[t]; q++) {
+                size_t ix = 2 * (size_t)v->tdof[t][q] + (size_t)s;
+                xi[s] += v->tcoef[t][q] * (w->br[ix] + I * w->bi[ix]);
             }
         double complex rl = v->ttrack[t] == 0 ? R[t] : 0.0, rr = v->ttrack[t] == 1 ? R[t] : 0.0;
         HL[t] = Z[t] * (rl - xi[0]);
