@@ -162,3 +162,27 @@ test("spectral.dlc: several speeds, classes scale as sqrt(Gd0), errors", functio
   fails("truck:modes: option 'friction' must be \"off\" or \"viscous\"", t.modes, t, { friction = "dry" })
   fails("truck: 'modes' is a method, not a parameter", function() t.modes = 1 end)
 end)
+
+test("scenarios/spectral.lua --quick: spectral beside time-domain DLC, written whole", function()
+  local d = os.tmpname(); os.remove(d)
+  local rc = os.execute((os.getenv("VRSH") or "./vrsh") .. ' -q scenarios/spectral.lua "' .. d .. '" --quick >/dev/null 2>"' .. d .. '.err"')
+  check(rc, "the scenario failed: %s", (io.open(d .. ".err") or io.open("/dev/null")):read("a"))
+  local f = assert(io.open(d .. "/spectral.csv"))
+  local header = f:read("l")
+  check(header:find("vehicle,class,speed,axle,dlc_time,dlc_spectral", 1, true), "header %s", header)
+  local n, air = 0, 0
+  for line in f:lines() do
+    n = n + 1
+    local veh, cls, _, _, td, sd, _, ratio = line:match("^(%w+),(%a),([%d.]+),(%d+),([%d.e-]+),([%d.e-]+),([%d.e-]+),([%d.e-]+)")
+    ratio = tonumber(ratio)
+    check(ratio and ratio > 0.5 and ratio < 2.5, "ratio %s in %s", tostring(ratio), line)
+    -- the air-sprung vehicle on a smooth road is nearly linear: spectral within 15% of the time domain
+    if veh == "tractor6" and cls == "A" then air = air + 1; near(ratio, 1, 0.15, 0, line) end
+  end
+  f:close()
+  check(n == 12 and air == 2, "%d rows", n)
+  for _, p in ipairs { "spectral_ratio_quynh2011.png", "spectral_dlc_tractor6.png", "spectral.txt", "spectral.json" } do
+    local g = io.open(d .. "/" .. p); check(g, "%s missing", p); if g then g:close() end
+  end
+  os.execute('rm -rf "' .. d .. '" "' .. d .. '.err"')
+end)
