@@ -297,6 +297,38 @@ if want(6) then
 end
 
 ---------------------------------------------------------------------------
+-- 7. linear analysis: spectral DLC beside the time domain
+---------------------------------------------------------------------------
+if want(7) then
+  say("7. spectral ...")
+  local tp = truck.new()
+  local w1, c1 = timeit(REPS * 4, function() return spectral.dlc(tp, "C", { speed = 72, points = 1000 }) end)
+  row("7 spectral", "spectral DLC, paper truck, one speed, 1000 frequencies (ms)", fmt("%.2f (cpu: %.2f)", w1 * 1e3, c1 * 1e3))
+  local w2, c2 = timeit(REPS, function() return spectral.dlc(tp, "C", { speed = 72 }) end)
+  row("7 spectral", "  the same at the default 2000 frequencies (ms)", fmt("%.2f (cpu: %.2f)", w2 * 1e3, c2 * 1e3))
+  local speeds = {}
+  for v = 10, 130, 10 do speeds[#speeds + 1] = v end
+  local classes = { "A", "B", "C", "D", "E" }
+  local wm, cm = timeit(REPS, function()
+    for _, cl in ipairs(classes) do spectral.dlc(tp, cl, { speeds = speeds }) end
+    return true
+  end)
+  row("7 spectral", "13-speed x 5-class map, spectral (s)", fmt("%.3f (cpu: %.3f)", wm, cm))
+  -- the same map in the time domain: one 500 m road per point, every core
+  local jobs = {}
+  for _, cl in ipairs(classes) do
+    local r = road.iso8608 { class = cl, length = 500, seed = 1 }
+    for _, v in ipairs(speeds) do jobs[#jobs + 1] = { truck = tp, road = r, speed = v, record = false } end
+  end
+  local wt, ct = timeit(1, function() return simulate_batch(jobs) end)
+  row("7 spectral", fmt("the same map in the time domain, 500 m per point, %d cores (s)", NCORES),
+    fmt("%.2f (cpu: %.2f; %.0fx the spectral map)", wt, ct, wt / wm))
+  local t6 = truck.new("tractor6")
+  local w6 = timeit(REPS, function() return spectral.dlc(t6, "C", { speed = 72, points = 1000 }) end)
+  row("7 spectral", "spectral DLC, tractor6 (18 DOFs), one speed, 1000 frequencies (ms)", fmt("%.2f", w6 * 1e3))
+end
+
+---------------------------------------------------------------------------
 -- the table
 ---------------------------------------------------------------------------
 local head = {
