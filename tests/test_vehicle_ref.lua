@@ -16,7 +16,7 @@ local function relerr(a, b)
 end
 
 ---------------------------------------------------------------------------
--- 1. the paper's truck (VEHICLES.md §7) = MODEL.md's 14-DOF reference
+-- 1. the paper's truck (vrsh-model(7), THE PAPER'S TRUCK) = MODEL.md's 14-DOF reference
 ---------------------------------------------------------------------------
 
 test("vref: paper() has MODEL.md's 14 DOFs in order, 10 tyres on 5 axles, 8 links", function()
@@ -42,7 +42,7 @@ test("vref: paper() has MODEL.md's 14 DOFs in order, 10 tyres on 5 axles, 8 link
   for w = 1, 10 do near(again.static.wheels[w], veh.static.wheels[w], 0, 0, "round trip " .. w) end
 end)
 
-test("vref: paper() statics (K u = f) = MODEL.md §4 closed form (1e-12), defaults and altered", function()
+test("vref: paper() statics (K u = f) = vrsh-model(7), THE PAPER'S TRUCK closed form (1e-12), defaults and altered", function()
   for _, over in ipairs { {}, { l3 = 0.5, l4 = 0.8, l7 = 0.7, l8 = 0.6, M2 = 20000, l10 = 3.0, b2 = 0.9,
                                 bk = 0.4, Kk = 3e6, KT3 = 2.5e6, K2 = 5e5 } } do
     local p = ref.params(over)
@@ -284,7 +284,7 @@ test("vref: axle numbering (1 mm rule from the front-most tyre of each axle), tr
   fails("axle 6 has no tyre", V.build, d)
 end)
 
-test("vref: invalid descriptions raise errors naming the element (VEHICLES.md §2, §4)", function()
+test("vref: invalid descriptions raise errors naming the element (vrsh-model(7), THE DESCRIPTION, §4)", function()
   for _, c in ipairs(cases.bad()) do
     local ok, err = pcall(V.build, c.desc)
     check(not ok, "%s: no error", c.what)

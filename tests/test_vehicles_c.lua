@@ -156,7 +156,7 @@ test("vehicles: t:describe() is plain resolved data and truck.build(t:describe()
   end
 end)
 
-test("vehicles: truck.new():describe() = the reference's paper() (VEHICLES.md §7)", function()
+test("vehicles: truck.new():describe() = the reference's paper() (vrsh-model(7), THE PAPER'S TRUCK)", function()
   need_build()
   local d = truck.new():describe()
   compare_described(d, V.paper(ref.params()), "truck.new():describe()", 1e-12)

@@ -56,7 +56,7 @@ static VehDesc *beam(int n, const double *x, const double *k, double M, double X
     VehDesc *d = newdesc();
     body(d, "body", M, 1e4, NAN, X);
     for (int i = 0; i < n; i++) {
-        char name[8];
+        char name[16];
         snprintf(name, sizeof name, "t%d", i + 1);
         VehTyre *t = tyre(d, name, "body", x[i], 0.0, k[i], 0.0);
         t->track = 0;
