@@ -214,7 +214,7 @@ static double default_error(const Truck *t, const Road *r, double kmh, double *d
 {
     SimResult ref, def;
     if (run(t, r, kmh, SIM_RK8PD, 1e-4, 1e-10, 0, &ref) != SIM_OK) return INFINITY;
-    if (run(t, r, kmh, SIM_RK4, NAN, 0, 0, &def) != SIM_OK) return INFINITY;
+    if (run(t, r, kmh, SIM_RK4, NAN, 0, 0, &def) != SIM_OK) { sim_result_free(&ref); return INFINITY; }
     double e = 0;
     *dlc_ref = 0;
     *ext = 0;
@@ -225,6 +225,8 @@ static double default_error(const Truck *t, const Road *r, double kmh, double *d
         *dlc_ref = fmax(*dlc_ref, b->dlc);
         *ext = fmax(*ext, fmax(fabs(a->kdmin - b->kdmin), fabs(a->kdmax_peak - b->kdmax_peak)));
     }
+    sim_result_free(&ref);
+    sim_result_free(&def);
     return e;
 }
 
@@ -457,6 +459,7 @@ TEST(sampling_off_the_grid_and_adaptive)
     }
     NEAR(a.t_first, ceil((14.548 / 20 + 2) * 1000) / 1000, 0, 1e-12);
     NEAR(a.t_last, 4.0, 0, 1e-12);
+    sim_result_free(&a); sim_result_free(&b); sim_result_free(&c);
     road_free(r);
 }
 
