@@ -40,7 +40,7 @@ return {
     { "fd1",  0.07,      "m",      "front jounce clearance before the bump stop",   "representative" },
     { "Kbs1", 1.8e6,     "N/m",    "front bump-stop stiffness per side",            "representative (10 x K1)", ">=0" },
     { "K2",   2.7e5,     "N/m",    "rear air-spring stiffness per side",            "representative" },
-    { "C2",   1.8e4,     "N s/m",  "rear damping per side",                         "representative (about 0.25 of critical)", ">=0" },
+    { "C2",   2.4e4,     "N s/m",  "rear damping per side",                         "representative (the bounce of its group damped at about 0.25 of critical, as a road-friendly air suspension must be: Directive 96/53/EC, Annex II, D > 0.20)", ">=0" },
     { "mu2",  0,         "-",      "rear friction coefficient",                          "representative (air springs: no interleaf friction; the small friction of the bushings is left out)", ">=0" },
     { "fd2",  0.07,      "m",      "rear jounce clearance before the bump stop",    "representative" },
     { "Kbs2", 2.7e6,     "N/m",    "rear bump-stop stiffness per side",             "representative (10 x K2)", ">=0" },
