@@ -8,7 +8,7 @@
 -- (tests/test_report.lua checks these lists against the modules).
 local lazy_names = {
   report = { "columns", "csv", "json", "number", "print", "table", "write" },
-  plot = { "curves", "frf", "gnuplot", "series" },
+  plot = { "curves", "frf", "gnuplot", "roadfriendly", "series" },
   sweep = { "crossing", "metrics", "run", "safe_speed" },
 }
 for _, name in ipairs { "report", "plot", "sweep" } do
@@ -33,3 +33,12 @@ help = setmetatable({}, {
   __tostring = function() return 'help() lists the topics; help "name" or help(value) shows one entry' end,
   __name = "vrsh.help",
 })
+
+-- t:roadfriendly (lua/roadfriendly.lua, loaded on first use): a truck method
+-- written in Lua, found by the truck's __index in its __methods
+do
+  local mt = debug.getregistry()["vrsh.truck"]
+  local methods, complete = rawget(mt, "__methods"), rawget(mt, "__complete")
+  methods.roadfriendly = function(t, o) return require("vrsh.roadfriendly").run(t, o) end
+  complete[#complete + 1] = "roadfriendly"
+end

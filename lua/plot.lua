@@ -394,4 +394,8 @@ function M.frf(o)
   return r, rp
 end
 
+-- plot.roadfriendly(result [, opts]): the transient of t:roadfriendly with its
+-- peaks and envelope (lua/roadfriendly.lua draws it)
+function M.roadfriendly(r, o) return require("vrsh.roadfriendly").plot(r, o) end
+
 return M
