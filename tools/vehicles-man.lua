@@ -82,7 +82,7 @@ if arg and arg[0] and arg[0]:match("vehicles%-man%.lua$") then
       assert(a and b, "no Library vehicles subsection in man/vrsh-lua.7")
       man = man:sub(1, a - 1) .. text .. man:sub(b + 1)
     else
-      man = man:sub(1, a - 1) .. text .. man:sub(b + #END + 1 + 1)
+      man = man:sub(1, a - 1) .. text .. man:sub(b + #END + 1)
     end
     local tmp = "man/vrsh-lua.7.tmp"
     f = assert(io.open(tmp, "wb")); f:write(man); f:close()
