@@ -12,6 +12,7 @@
  * Z_R = g Z_L + sqrt(1 - g^2) Z_ind, g = sqrt(target squared coherence), so
  * E|Z_R|^2 = |Z_L|^2 and the squared coherence of the pair is g^2. */
 #include "iso8608.h"
+#include "interrupt.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -191,6 +192,7 @@ Road *iso8608_generate(const IsoSpec *s, char *err, size_t errlen)
     if (s->tracks != ISO_IDENTICAL)
         for (size_t k = 0; k < K; k++) phi[K + k] = 2.0 * M_PI * gsl_rng_uniform(rng);
     for (size_t k = 0; k < K; k++) {
+        if ((k & 0xffff) == 0 && vrsh_interrupted()) { snprintf(err, errlen, "interrupted"); goto done; }
         size_t i = i0 + k;
         double ni = (double)i * dn;
         double A2 = 0.5 * sqrt(2.0 * s->Gd0 * pow(ni / ISO8608_N0, -s->w) * dn);   /* |z_i| */
@@ -207,10 +209,14 @@ Road *iso8608_generate(const IsoSpec *s, char *err, size_t errlen)
         d[0][2 * i - 1] = zl[0]; d[0][2 * i] = zl[1];
         d[1][2 * i - 1] = zr[0]; d[1][2 * i] = zr[1];
     }
-    for (int t = 0; t < 2; t++)
+    /* Ctrl-C is seen between the steps (one FFT of 10^7 points takes ~1 s) */
+    for (int t = 0; t < 2; t++) {
+        if (vrsh_interrupted()) { snprintf(err, errlen, "interrupted"); goto done; }
         if (gsl_fft_halfcomplex_transform(d[t], 1, N, wt, ws) != GSL_SUCCESS) {
             snprintf(err, errlen, "FFT failed"); goto done;
         }
+    }
+    if (vrsh_interrupted()) { snprintf(err, errlen, "interrupted"); goto done; }
     if (s->taper > 0.0) {
         for (size_t j = 0; j < n; j++) {
             double x = (double)j * s->dx;
