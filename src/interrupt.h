@@ -12,8 +12,9 @@ static inline int vrsh_interrupted(void) { return vrsh_interrupt_flag != 0; }
 
 /* Host side (main.c, l_repl.c).  vrsh_interrupt_install sets the SIGINT
  * handler: each Ctrl-C sets the flag and calls notify (which must be
- * async-signal-safe; the host uses it to set a Lua hook); a second Ctrl-C
- * within a second restores the terminal and exits with status 130.
+ * async-signal-safe; the host uses it to set a Lua hook); Ctrl-C never ends
+ * vrsh.  At a terminal, Ctrl-\ (SIGQUIT) is the hard stop: the terminal is
+ * restored and vrsh dies of the signal.
  * vrsh_interrupt_clear resets the flag once an interrupt has been delivered
  * (after a top-level command, at the prompt); a Ctrl-C that arrives before
  * a command starts interrupts that command. */

@@ -81,13 +81,11 @@ static int on_path(const char *prog)
     return 0;
 }
 
-/* vrsh.page(text): in the session on a terminal, a text taller than the
- * screen goes through $PAGER (default "less -FRX" when less exists;
- * PAGER="" turns paging off); otherwise it is written to stdout */
-static int l_page(lua_State *L)
+/* In the session on a terminal, a text taller than the screen goes through
+ * $PAGER (default "less -FRX" when less exists; PAGER="" turns paging
+ * off); otherwise it is written to stdout */
+void vrsh_page(lua_State *L, const char *text, size_t len)
 {
-    size_t len;
-    const char *text = luaL_checklstring(L, 1, &len);
     const char *pager = getenv("PAGER");
     int lines = 0;
     for (size_t i = 0; i < len; i++) lines += text[i] == '\n';
@@ -99,7 +97,7 @@ static int l_page(lua_State *L)
     if (!tall || !vrsh_interactive(L) || pager == NULL || *pager == '\0') {
         fwrite(text, 1, len, stdout);
         fflush(stdout);
-        return 0;
+        return;
     }
     fflush(stdout);
     /* the pager owns Ctrl-C while it runs, as system() would arrange; and
@@ -117,13 +115,21 @@ static int l_page(lua_State *L)
         sigaction(SIGPIPE, &oldpipe, NULL);
         fwrite(text, 1, len, stdout);
         fflush(stdout);
-        return 0;
+        return;
     }
     fwrite(text, 1, len, p);
     pclose(p);
     sigaction(SIGINT, &old, NULL);
     sigaction(SIGPIPE, &oldpipe, NULL);
     vrsh_interrupt_clear();
+}
+
+/* vrsh.page(text) */
+static int l_page(lua_State *L)
+{
+    size_t len;
+    const char *text = luaL_checklstring(L, 1, &len);
+    vrsh_page(L, text, len);
     return 0;
 }
 

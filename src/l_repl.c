@@ -1,7 +1,8 @@
 /* l_repl.c — the interactive session: GNU readline (callback interface, so
  * Ctrl-C at the prompt is handled outside any signal handler), persistent
- * history, the lua.c evaluation rules (try "return <line>" first, continue
- * incomplete chunks), printing through the pretty printer, `_`, and `;`.
+ * history (a multi-line chunk is one entry), the lua.c evaluation rules
+ * (try "return <line>" first, "=expr" too; continue incomplete chunks),
+ * printing through the pretty printer and the pager, `_`, and `;`.
  * Without a terminal on stdin (vrsh -i < file) lines are read plainly and
  * no prompts are shown, so the session can be driven from a pipe. */
 #include "vrsh.h"
@@ -137,6 +138,11 @@ static void history_open(void)
     if (histfile == NULL) return;
     using_history();
     stifle_history(HISTORY_LINES);
+    /* a chunk of several lines is one entry: entries are written after a
+     * "#<time>" line, and the lines between two of them read back as one */
+    history_comment_char = '#';              /* makes the "#<time>" lines */
+    history_write_timestamps = 1;
+    history_multiline_entries = 1;
     int fd = open(histfile, O_WRONLY | O_CREAT | O_APPEND, 0600);   /* append needs it to exist */
     if (fd < 0) {
         fprintf(stderr, "vrsh: history file %s: %s (history is not saved)\n", histfile, strerror(errno));
@@ -179,9 +185,7 @@ static int read_line(lua_State *L, int first, char **out)
 {
     *out = NULL;
     if (!use_readline) return read_plain(out);
-    int r = read_readline(get_prompt(L, first), out);
-    if (r == READ_LINE) history_add(*out);
-    return r;
+    return read_readline(get_prompt(L, first), out);
 }
 
 /* ---- evaluation ------------------------------------------------------ */
@@ -195,15 +199,30 @@ static int incomplete(lua_State *L, int status)
     return len >= 5 && strcmp(msg + len - 5, "<eof>") == 0;
 }
 
-/* Compile buf, first as "return buf" (an expression), then as statements.
- * Returns LUA_OK with the function pushed, 1 if more input is needed
- * (nothing pushed), or an error status with the message pushed. */
-static int compile(lua_State *L, const char *buf, size_t len)
+/* Compile buf, first as "return buf" (an expression; "=buf" as in lua5.4
+ * is the same), then as statements.  Returns LUA_OK with the function
+ * pushed, 1 if more input is needed (nothing pushed), or an error status
+ * with the message pushed; *expr says which form compiled.
+ * The expression form runs as "return pass(buf)", pass being its first
+ * argument (the identity): the call the line makes is then not a tail call,
+ * so an error it raises at level 2 names the line ("stdin:1:") -- a tail
+ * call would have lost the line. */
+static int compile(lua_State *L, const char *buf, size_t len, int *expr)
 {
+    *expr = 0;
+    if (buf[0] == '=') { buf++; len--; }
     const char *ret = lua_pushfstring(L, "return %s", buf);
     int status = luaL_loadbuffer(L, ret, strlen(ret), "=stdin");
     lua_remove(L, -2);
-    if (status == LUA_OK) return LUA_OK;
+    if (status == LUA_OK) {
+        *expr = 1;
+        const char *wrapped = lua_pushfstring(L, "local vrsh_pass__ = ... return vrsh_pass__(%s\n)", buf);
+        if (luaL_loadbuffer(L, wrapped, strlen(wrapped), "=stdin") == LUA_OK) {
+            lua_remove(L, -2);                   /* stack: plain, wrapped */
+            lua_remove(L, -2);
+        } else lua_pop(L, 2);                    /* keep the plain form */
+        return LUA_OK;
+    }
     int expr_incomplete = incomplete(L, status);
     lua_pop(L, 1);
     status = luaL_loadbuffer(L, buf, len, "=stdin");
@@ -212,8 +231,22 @@ static int compile(lua_State *L, const char *buf, size_t len)
     return status;
 }
 
+/* a frame in one of vrsh's own modules (lua/sweep.lua ...), compiled into
+ * the binary: noise for the user, whose own frames are the ones to show */
+static int is_own_frame(const char *f, size_t fn)
+{
+    const char *colon = memchr(f, ':', fn);
+    if (colon == NULL || colon == f || (size_t)(colon - f) > 200) return 0;
+    char name[256];
+    memcpy(name, f, (size_t)(colon - f));
+    name[colon - f] = '\0';
+    size_t len;
+    return vrsh_embedded(name, &len) != NULL;
+}
+
 /* keep the traceback only when it shows a Lua frame besides the input
- * line itself; [C] frames and the main chunk alone are noise here */
+ * line itself; [C] frames, the main chunk alone and frames inside vrsh's
+ * own modules are noise here */
 static void print_error(lua_State *L)
 {
     size_t len;
@@ -221,8 +254,14 @@ static void print_error(lua_State *L)
     if (msg == NULL) msg = "(error object is not a string)", len = strlen(msg);
     const char *tb = strstr(msg, "\nstack traceback:\n");
     fflush(stdout);
-    if (use_readline && strncmp(msg, "interrupted", 11) == 0)
-        fputc('\n', stderr);                /* the terminal has echoed ^C */
+    if (vrsh_interrupted_call()) {
+        /* one form for every interrupt (a Lua loop, a C loop, a sweep):
+         * "interrupted" on a line of its own, after the ^C the terminal
+         * has echoed, and no traceback */
+        fputs(use_readline ? "\ninterrupted\n" : "interrupted\n", stderr);
+        fflush(stderr);
+        return;
+    }
     if (tb == NULL) { fprintf(stderr, "%s\n", msg); return; }
     fprintf(stderr, "%.*s\n", (int)(tb - msg), msg);
     luaL_Buffer b;
@@ -238,7 +277,8 @@ static void print_error(lua_State *L)
         int is_main = fn >= 13 && strncmp(f + fn - 13, "in main chunk", 13) == 0 && strncmp(f, "stdin:", 6) == 0;
         int is_tail = fn >= 3 && strncmp(f, "(...", 4) == 0;
         int is_noise = (fn == strlen("[C]: in ?") && strncmp(f, "[C]: in ?", fn) == 0)
-                    || (fn == strlen("[C]: in function 'error'") && strncmp(f, "[C]: in function 'error'", fn) == 0);
+                    || (fn == strlen("[C]: in function 'error'") && strncmp(f, "[C]: in function 'error'", fn) == 0)
+                    || is_own_frame(f, fn);
         if (!is_main && !is_noise) {
             if (!is_c && !is_tail) lua_frames++;
             luaL_addchar(&b, '\t');
@@ -253,9 +293,23 @@ static void print_error(lua_State *L)
     fflush(stderr);
 }
 
+/* a string shown as its text: several lines and no control character
+ * besides line breaks and tabs (a "\r" would hide what precedes it) */
+static int as_text(const char *s, size_t len)
+{
+    if (!memchr(s, '\n', len)) return 0;
+    for (size_t i = 0; i < len; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if ((c < 32 && c != '\n' && c != '\t') || c == 127) return 0;
+    }
+    return 1;
+}
+
+/* the values, separated by tabs, except that a value of several lines
+ * starts and ends a line of its own; through the pager when taller than
+ * the screen */
 static void print_results(lua_State *L, int base, int n)
 {
-    int multi = 0;
     if (!lua_checkstack(L, n + 10)) {               /* table.unpack of a huge table */
         fflush(stdout);
         fprintf(stderr, "(%d values: too many to print; the first is in _)\n", n);
@@ -265,19 +319,26 @@ static void print_results(lua_State *L, int base, int n)
         int idx = base + i;
         size_t len = 0;
         const char *str = lua_type(L, idx) == LUA_TSTRING ? lua_tolstring(L, idx, &len) : NULL;
-        if (str && memchr(str, '\n', len))
-            lua_pushvalue(L, idx);                /* a text at top level: as it is */
+        if (str && as_text(str, len)) lua_pushvalue(L, idx);   /* a text at top level: as it is */
         else vrsh_pp_push(L, idx);
-        const char *s = lua_tolstring(L, -1, &len);
-        if (memchr(s, '\n', len)) multi = 1;
     }
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    int prev_multi = 0;
     for (int i = 0; i < n; i++) {
         size_t len;
-        const char *s = lua_tolstring(L, -n + i, &len);
-        fwrite(s, 1, len, stdout);
-        fputs(i + 1 < n ? (multi ? "\n" : "\t") : "\n", stdout);
+        const char *s = lua_tolstring(L, base + n + i, &len);
+        int multi = memchr(s, '\n', len) != NULL;
+        if (i > 0) luaL_addchar(&b, multi || prev_multi ? '\n' : '\t');
+        luaL_addlstring(&b, s, len);
+        prev_multi = multi;
     }
-    lua_pop(L, n);
+    luaL_addchar(&b, '\n');
+    luaL_pushresult(&b);
+    size_t len;
+    const char *text = lua_tolstring(L, -1, &len);
+    vrsh_page(L, text, len);
+    lua_settop(L, base + n - 1);
     fflush(stdout);
 }
 
@@ -298,13 +359,23 @@ static int leave_hint(lua_State *L, const char *buf)
     return 1;
 }
 
+/* the identity: the expression form's "return pass(...)" */
+static int pass(lua_State *L)
+{
+    return lua_gettop(L);
+}
+
 /* run one complete chunk from the session */
 static void run_chunk(lua_State *L, const char *buf, size_t len)
 {
     int base = lua_gettop(L);
     if (leave_hint(L, buf)) return;
-    int status = compile(L, buf, len);
-    if (status == LUA_OK) status = vrsh_docall(L, 0, LUA_MULTRET);
+    int expr;
+    int status = compile(L, buf, len, &expr);
+    if (status == LUA_OK && expr) {
+        lua_pushcfunction(L, pass);
+        status = vrsh_docall(L, 1, LUA_MULTRET);
+    } else if (status == LUA_OK) status = vrsh_docall(L, 0, LUA_MULTRET);
     if (status != LUA_OK) { print_error(L); lua_settop(L, base); return; }
     int n = lua_gettop(L) - base;
     if (n > 0) {
@@ -344,8 +415,10 @@ void vrsh_repl(lua_State *L)
         size_t len = strlen(line), cap = len + 1;
         char *buf = line;
         for (;;) {
-            int status = compile(L, buf, len);
+            int expr;
+            int status = compile(L, buf, len, &expr);
             if (status != 1) {
+                if (use_readline) history_add(buf);   /* the whole chunk: one entry */
                 if (status != LUA_OK) { print_error(L); lua_pop(L, 1); buf[0] = '\0'; }
                 else lua_pop(L, 1);
                 break;

@@ -77,6 +77,10 @@ static int msghandler(lua_State *L)
     return 1;
 }
 
+static int last_interrupted;
+
+int vrsh_interrupted_call(void) { return last_interrupted; }
+
 int vrsh_docall(lua_State *L, int nargs, int nresults)
 {
     int base = lua_gettop(L) - nargs;      /* the function's index */
@@ -90,6 +94,7 @@ int vrsh_docall(lua_State *L, int nargs, int nresults)
     if (vrsh_interrupt_flag) lua_sethook(L, lstop, LUA_MASKCOUNT, 1);
     int status = lua_pcall(L, nargs, nresults, base);
     lua_sethook(L, NULL, 0, 0);
+    last_interrupted = status != LUA_OK && vrsh_interrupt_flag;
     vrsh_interrupt_clear();               /* the interrupt has been delivered */
     lua_remove(L, base);
     return status;

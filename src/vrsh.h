@@ -79,6 +79,9 @@ int vrsh_open_print(lua_State *L);   /* l_print.c: pp, vrsh.pp          */
 int vrsh_open_complete(lua_State *L);/* l_complete.c: vrsh.complete     */
 void vrsh_complete_setup(lua_State *L); /* l_complete.c: readline's TAB  */
 int vrsh_open_host(lua_State *L);    /* l_host.c: vrsh.embedded          */
+/* l_host.c: write text to stdout, through the pager when the session runs
+ * at a terminal and the text is taller than the screen (vrsh.page) */
+void vrsh_page(lua_State *L, const char *text, size_t len);
 /* l_print.c: push a readable rendering of the value at idx (tables
  * indented, depth- and item-limited, cycles marked); never raises. */
 void vrsh_pp_push(lua_State *L, int idx);
@@ -87,8 +90,11 @@ void vrsh_repl(lua_State *L);
 /* main.c: run the function on the stack top (with nargs arguments below
  * it) under a traceback handler with Ctrl-C armed; leaves nresults
  * values, or the error message and returns the status.  For top-level
- * commands only: it clears the interrupt flag before and after. */
+ * commands only: it clears the interrupt flag before and after.
+ * vrsh_interrupted_call: whether the last call failed because of Ctrl-C
+ * (whatever its message says: "interrupted", "stdin:1: interrupted"). */
 int vrsh_docall(lua_State *L, int nargs, int nresults);
+int vrsh_interrupted_call(void);
 
 /* build/embedded.c (tools/embed.c): files compiled into the binary, by the
  * path they have in the source tree ("lua/init.lua", "man/vrsh-lua.7"). */

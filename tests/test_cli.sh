@@ -226,7 +226,7 @@ waitmark "$tmp/m2"; sleep 0.1; kill -INT $pid; wait $pid; rc=$?
 out=$(cat "$tmp/out"); err=$(cat "$tmp/err")
 expect "cli: pcall in the script does not swallow the interrupt" "not swallowed" \
     '[ $rc -eq 1 ] && [ -z "$out" ] && [[ $err == "vrsh: interrupted"* ]]'
-# (two Ctrl-C within a second, which exits with 130, is tested in test_session.sh)
+# (Ctrl-C never ends the session and Ctrl-\ does: tested in test_session.sh)
 
 # a long computation in C (a simulation) polls the flag and stops, too
 if "$VRSH" -q -e 'simulate(truck.new(), road.flat{length = 200}, {speed = 10, record = false})' >/dev/null 2>&1; then

@@ -47,6 +47,15 @@ wait_for() {
     return 1
 }
 count() { screen | grep -Ec -- "$1"; }
+# wait_count REGEX N [SECONDS]: until at least N lines match
+wait_count() {
+    local i=0
+    while [ "$i" -lt $((${3:-5} * 20)) ]; do
+        [ "$(count "$1")" -ge "$2" ] && return 0
+        sleep 0.05; i=$((i + 1))
+    done
+    return 1
+}
 keys() { $T send-keys -t s "$@"; }
 # tmux takes an argument ending in ";" as a command separator: escape it
 type_line() { local l=$1; [[ $l == *\; ]] && l="${l%;}\\;"; keys -l "$l"; keys Enter; }
@@ -240,16 +249,52 @@ wait_prompt
 keys C-d
 check "Ctrl-D leaves with status 0" '^EXIT=0$'
 
-# a second Ctrl-C within a second exits
+# Ctrl-C never ends the session: twice at the prompt, twice while code
+# runs, twice while a road is generated (a long C path that polls)
 start -q
 wait_for '^> $' 10 || fail "second session" "no prompt"
-start_long 'while true do end'
-keys C-c
-sleep 0.2
-keys C-c
-check "two Ctrl-C within a second exit with status 130" '^EXIT=130$'
-check "the double Ctrl-C says why" 'vrsh: interrupted twice, exiting'
 if [ "$(count '^vrsh [0-9.]+, the vehicle')" -eq 0 ]; then pass "-q: no banner"; else fail "-q: no banner" "banner shown"; fi
+keys -l 'abc'; keys C-c; sleep 0.1; keys C-c; keys C-c
+type_line '6060 + 1'
+check "three Ctrl-C at the prompt within a second: the session goes on" '^6061$'
+start_long 'while true do end'
+keys C-c; sleep 0.2; keys C-c
+type_line '7070 + 1'
+check "two Ctrl-C while code runs: interrupted, the session goes on" '^7071$'
+if [ "$(count '^interrupted$')" -eq 1 ] && [ "$(count 'EXIT=')" -eq 0 ]; then
+    pass "one 'interrupted' for the two presses, no exit"
+else fail "one 'interrupted' for the two presses, no exit" "$(count '^interrupted$') lines"; fi
+start_long 'big = road.iso8608{length = 2e6}'
+t0=$(date +%s%N)
+keys C-c
+# (it polls between its steps: the longest, one FFT of 4e7 points, takes
+# about 4 s; the whole road about 15 s)
+if wait_count '^interrupted$' 2 12; then
+    pass "Ctrl-C stops road.iso8608 of 2000 km within $(( ($(date +%s%N) - t0) / 1000000 )) ms"
+else fail "Ctrl-C stops road.iso8608 of 2000 km" "not interrupted within 12 s"; fi
+type_line 'big == nil, 8080 + 1'
+check "after the interrupted road the session goes on, nothing assigned" '^true +8081$'
+# a simulation interrupted shows the same single line, no position, no traceback
+start_long 'r3 = simulate(truck.new(), nil, {speed = 72, duration = 50000, record = false})'
+keys C-c
+wait_count '^interrupted$' 3 10
+if [ "$(count '^interrupted$')" -eq 3 ] && ! screen | grep -q 'stdin:1: interrupted\|stack traceback'; then
+    pass "an interrupted simulate says 'interrupted' alone: no position, no traceback"
+else fail "an interrupted simulate says 'interrupted' alone: no position, no traceback" "other form"; fi
+
+# Ctrl-\ is the hard stop, typed at readline's prompt (raw mode): vrsh dies
+# of SIGQUIT and the terminal's modes are those it found
+nsessions=$((nsessions + 1))
+$T kill-server 2>/dev/null
+T="tmux -L vrsh-test-$$-$nsessions"
+$T -f /dev/null new-session -d -s s -x 110 -y 50 \
+    "stty -g >$tmp/stty.before; env HOME=$tmp VRSH_HISTORY=$tmp/history INPUTRC=/dev/null TERM=xterm $VRSH -q; echo EXIT=\$?; stty -g >$tmp/stty.after; sleep 60"
+wait_for '^> $' 10 || fail "Ctrl-\\ session" "no prompt"
+keys -l 'partial'
+keys 'C-\'
+check "Ctrl-\\ ends vrsh at once (SIGQUIT)" '^EXIT=131$'
+if [ -s "$tmp/stty.before" ] && cmp -s "$tmp/stty.before" "$tmp/stty.after"; then pass "after Ctrl-\\ the terminal's modes are restored"
+else fail "after Ctrl-\\ the terminal's modes are restored" "$(cat "$tmp/stty.before") vs $(cat "$tmp/stty.after" 2>&1)"; fi
 
 # quitting the pager before the end of a text larger than the pipe (here a
 # pager that reads one line) leaves the session alive: no death by SIGPIPE
