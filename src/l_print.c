@@ -1,8 +1,13 @@
 /* l_print.c — the pretty printer behind the session's output and the Lua
  * functions pp(...) and vrsh.pp(v [, opts]).  Tables are indented and fit
  * on one line when short, nested tables are limited in depth and items,
- * cycles are marked; userdata go through __tostring; numbers use %.14g. */
+ * cycles are marked; userdata go through __tostring; numbers use %.14g.
+ * A flat table (every value a number, string or boolean) is shown whole at
+ * the top and fills its lines; a list of records at the top (a sweep's rows,
+ * res.axles) is shown as a text table by report.table.  A result's
+ * read-only tables (l_sim.c) are shown as the data behind them. */
 #include "vrsh.h"
+#include "interrupt.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,9 +18,32 @@ typedef struct PP {
     int items;        /* entries shown per table before "... (N more)"   */
     int width;        /* line width tried for the one-line form          */
     int seen;         /* stack index of the table of tables being shown  */
+    int whole;        /* show a flat table at the top whole (no items option) */
 } PP;
 
 static void render(lua_State *L, PP *pp, int idx, int level);
+
+/* a read-only proxy (metatable field __readonly): push the data behind it
+ * and return 1; otherwise push nothing and return 0.  Raw reads only. */
+static int push_readonly_data(lua_State *L, int idx)
+{
+    if (lua_type(L, idx) != LUA_TTABLE || !lua_getmetatable(L, idx)) return 0;
+    lua_pushliteral(L, "__readonly");
+    int ro = lua_rawget(L, -2) == LUA_TBOOLEAN && lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    if (ro) {
+        lua_pushliteral(L, "__index");
+        if (lua_rawget(L, -2) == LUA_TTABLE) { lua_remove(L, -2); return 1; }
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    return 0;
+}
+
+static int is_scalar(int type)
+{
+    return type == LUA_TNUMBER || type == LUA_TSTRING || type == LUA_TBOOLEAN;
+}
 
 static int is_identifier(const char *s, size_t len)
 {
@@ -163,9 +191,10 @@ static void render_table(lua_State *L, PP *pp, int t, int level)
     lua_pop(L, 1);
     lua_newtable(L);                                 /* anchors the other keys */
     int keys = lua_gettop(L);
-    int nk = 0;
+    int nk = 0, flat = 1;                            /* flat: every value a scalar */
     lua_pushnil(L);
     while (lua_next(L, t)) {
+        if (!is_scalar(lua_type(L, -1))) flat = 0;
         lua_pop(L, 1);
         if (lua_isinteger(L, -1) && lua_tointeger(L, -1) >= 1 && lua_tointeger(L, -1) <= n) continue;
         lua_pushvalue(L, -1);
@@ -183,13 +212,16 @@ static void render_table(lua_State *L, PP *pp, int t, int level)
     }
     if (nk) qsort(k, (size_t)nk, sizeof *k, keycmp);
 
-    lua_Integer total = n + nk, shown = total < pp->items ? total : pp->items;
-    luaL_checkstack(L, (int)shown + 10, "pretty printer");
-    int first = lua_gettop(L) + 1;
+    /* a flat table at the top is shown whole; the rendered entries go into
+     * a table, not onto the stack, so a long one does not overflow it */
+    lua_Integer total = n + nk, shown = (total < pp->items || (flat && level == 0 && pp->whole)) ? total : pp->items;
+    lua_createtable(L, shown < 1000000 ? (int)shown : 1000000, 0);
+    int items = lua_gettop(L);
     int multiline = 0;
     size_t width = 2;
     for (lua_Integer i = 0; i < shown; i++) {
         int top = lua_gettop(L);
+        if ((i & 4095) == 4095 && vrsh_interrupted()) luaL_error(L, "printing interrupted");
         if (i < n) {
             lua_pushliteral(L, "");                  /* stack: prefix */
             lua_rawgeti(L, t, i + 1);                /* stack: prefix, value */
@@ -207,38 +239,47 @@ static void render_table(lua_State *L, PP *pp, int t, int level)
         const char *s = lua_tolstring(L, -1, &len);
         if (memchr(s, '\n', len)) multiline = 1;
         width += len + 2;
+        lua_rawseti(L, items, i + 1);
     }
+    lua_Integer nitems = shown;
     if (shown < total) {
         lua_pushfstring(L, "... (%I more)", (LUAI_UACINT)(total - shown));
+        lua_rawseti(L, items, ++nitems);
         width += 16;
     }
-    int last = lua_gettop(L);
     if (width > (size_t)(pp->width - 2 * level)) multiline = 1;
     luaL_Buffer b;
     luaL_buffinit(L, &b);
-    if (last < first) luaL_addstring(&b, "{}");
+    if (nitems == 0) luaL_addstring(&b, "{}");
     else if (!multiline) {
         luaL_addchar(&b, '{');
-        for (int i = first; i <= last; i++) {
-            if (i > first) luaL_addstring(&b, ", ");
-            luaL_addstring(&b, lua_tostring(L, i));
+        for (lua_Integer i = 1; i <= nitems; i++) {
+            if (i > 1) luaL_addstring(&b, ", ");
+            lua_rawgeti(L, items, i);
+            luaL_addvalue(&b);
         }
         luaL_addchar(&b, '}');
     } else {
-        /* one entry a line, except that short array items fill lines */
-        int arrayend = first + (int)(n < shown ? n : shown);   /* first keyed entry */
+        /* one entry a line, except that short array items and the entries
+         * of a flat table fill lines */
+        lua_Integer arrayend = n < shown ? n : shown;      /* the last array item */
         size_t col = 0, room = (size_t)(pp->width - 2 * (level + 1));
         luaL_addstring(&b, "{\n");
-        for (int i = first; i <= last; i++) {
+        for (lua_Integer i = 1; i <= nitems; i++) {
             size_t len;
-            const char *s = lua_tolstring(L, i, &len);
-            int fill = i < arrayend && !memchr(s, '\n', len);
-            if (col > 0 && (!fill || col + len + 2 > room)) { luaL_addstring(&b, ",\n"); col = 0; }
+            lua_rawgeti(L, items, i);
+            const char *s = lua_tolstring(L, -1, &len);
+            int fill = (i <= arrayend || flat) && !memchr(s, '\n', len);
+            /* the item stays on the stack top while the buffer grows: add
+             * what goes before it, then the item itself */
+            lua_pop(L, 1);
+            if (col > 0 && (!fill || col + len + 3 > room)) { luaL_addstring(&b, ",\n"); col = 0; }   /* 3: ", " and the "," at the end */
             else if (col > 0) { luaL_addstring(&b, ", "); col += 2; }
             if (col == 0) for (int j = 0; j <= level; j++) luaL_addstring(&b, "  ");
-            luaL_addlstring(&b, s, len);
+            lua_rawgeti(L, items, i);
+            luaL_addvalue(&b);
             col += len;
-            if (!fill) { luaL_addstring(&b, i < last ? ",\n" : "\n"); col = 0; }
+            if (!fill) { luaL_addstring(&b, i < nitems ? ",\n" : "\n"); col = 0; }
         }
         if (col > 0) luaL_addstring(&b, "\n");
         for (int j = 0; j < level; j++) luaL_addstring(&b, "  ");
@@ -263,7 +304,10 @@ static void render(lua_State *L, PP *pp, int idx, int level)
     case LUA_TSTRING:   push_quoted(L, idx); break;
     case LUA_TFUNCTION: push_function(L, idx); break;
     case LUA_TTABLE:
-        if (luaL_getmetafield(L, idx, "__tostring") != LUA_TNIL) {
+        if (push_readonly_data(L, idx)) {
+            render_table(L, pp, lua_gettop(L), level);
+            lua_remove(L, -2);
+        } else if (luaL_getmetafield(L, idx, "__tostring") != LUA_TNIL) {
             lua_pop(L, 1);
             push_tostring(L, idx);
         } else render_table(L, pp, idx, level);
@@ -272,20 +316,145 @@ static void render(lua_State *L, PP *pp, int idx, int level)
     }
 }
 
-static int pp_render(lua_State *L)                   /* (value, depth, items, width) */
+/* ---- lists of records as text tables ------------------------------------ */
+
+#define TABLE_MAX_KEYS 16   /* records without a column list: at most this many fields */
+
+/* Is the value at idx a list of records to show as a text table?  A list
+ * (keys 1..n, n >= 1, and at most a `columns` list besides) of tables; with
+ * rows.columns or the read-only list's __columns those give the columns,
+ * otherwise every row must be a record (string keys, scalar values) and
+ * all of them together have at most TABLE_MAX_KEYS fields.  Pushes the
+ * data and the column list (or nil: every field, sorted) and returns 1, or
+ * pushes nothing and returns 0.  Raw reads only. */
+static int push_table_form(lua_State *L, int idx)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_type(L, idx) != LUA_TTABLE) return 0;
+    int base = lua_gettop(L);
+    if (!push_readonly_data(L, idx)) lua_pushvalue(L, idx);      /* base + 1: data */
+    int t = base + 1;
+    lua_Integer n = (lua_Integer)lua_rawlen(L, t);
+    if (n < 1) goto no;
+    /* the columns: rows.columns, or the read-only list's __columns */
+    lua_pushliteral(L, "columns");
+    if (lua_rawget(L, t) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        if (lua_getmetatable(L, idx)) {
+            lua_pushliteral(L, "__columns");
+            lua_rawget(L, -2);
+            lua_remove(L, -2);
+            if (lua_type(L, -1) != LUA_TTABLE) { lua_pop(L, 1); lua_pushnil(L); }
+        } else lua_pushnil(L);
+    }                                                            /* base + 2: columns or nil */
+    int given = !lua_isnil(L, base + 2);
+    lua_newtable(L);                                             /* base + 3: field names seen */
+    int nfields = 0;
+    lua_pushnil(L);
+    while (lua_next(L, t)) {                                     /* stack: key, value */
+        int ok = 0;
+        if (lua_isinteger(L, -2) && lua_tointeger(L, -2) >= 1 && lua_tointeger(L, -2) <= n) {
+            int row = lua_gettop(L);
+            if (push_readonly_data(L, row)) lua_replace(L, row);
+            ok = lua_type(L, row) == LUA_TTABLE;
+            if (ok && !given) {                                  /* a record of scalars? */
+                lua_pushnil(L);
+                while (ok && lua_next(L, row)) {
+                    ok = lua_type(L, -2) == LUA_TSTRING && is_scalar(lua_type(L, -1));
+                    lua_pop(L, 1);
+                    if (ok) {
+                        lua_pushvalue(L, -1);
+                        if (lua_rawget(L, base + 3) == LUA_TNIL) {
+                            nfields++;
+                            lua_pushvalue(L, -2);
+                            lua_pushboolean(L, 1);
+                            lua_rawset(L, base + 3);
+                        }
+                        lua_pop(L, 1);
+                    } else lua_pop(L, 1);                        /* the key */
+                }
+                ok = ok && nfields <= TABLE_MAX_KEYS;
+            }
+        } else if (lua_type(L, -2) == LUA_TSTRING && strcmp(lua_tostring(L, -2), "columns") == 0) {
+            ok = given;
+        }
+        lua_pop(L, 1);
+        if (!ok) { lua_pop(L, 1); goto no; }
+    }
+    if (!given && nfields == 0) goto no;
+    lua_pop(L, 1);                                               /* stack: data, columns */
+    return 1;
+no:
+    lua_settop(L, base);
+    return 0;
+}
+
+/* push vrsh.report's function `name`; 0 if it cannot be had */
+static int push_report_fn(lua_State *L, const char *name)
+{
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "vrsh.report");
+    if (lua_pcall(L, 1, 1, 0) != LUA_OK || lua_type(L, -1) != LUA_TTABLE) { lua_pop(L, 1); return 0; }
+    lua_getfield(L, -1, name);
+    lua_remove(L, -2);
+    if (lua_type(L, -1) == LUA_TFUNCTION) return 1;
+    lua_pop(L, 1);
+    return 0;
+}
+
+/* the text table of the list at idx (see push_table_form), with a note when
+ * columns are left out; 0 (nothing pushed) when it is not such a list or
+ * report.table fails */
+static int push_text_table(lua_State *L, int idx)
+{
+    int base = lua_gettop(L);
+    if (!push_table_form(L, idx)) return 0;                      /* base + 1, 2: data, columns */
+    if (!push_report_fn(L, "table")) goto no;
+    lua_pushvalue(L, base + 1);
+    lua_pushvalue(L, base + 2);
+    if (lua_pcall(L, 2, 1, 0) != LUA_OK || lua_type(L, -1) != LUA_TSTRING) goto no;   /* base + 3 */
+    lua_Integer shown = lua_isnil(L, base + 2) ? -1 : (lua_Integer)lua_rawlen(L, base + 2);
+    lua_Integer all = -1;
+    if (shown >= 0 && push_report_fn(L, "columns")) {
+        lua_pushvalue(L, base + 1);
+        lua_pushboolean(L, 1);
+        if (lua_pcall(L, 2, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TTABLE) all = (lua_Integer)lua_rawlen(L, -1);
+        lua_pop(L, 1);
+    }
+    lua_Integer n = (lua_Integer)lua_rawlen(L, base + 1);
+    if (all > shown) {
+        lua_pushfstring(L, "(%I rows; %I of %I columns shown: report.print(_, report.columns(_, true)) shows all)",
+                        (LUAI_UACINT)n, (LUAI_UACINT)shown, (LUAI_UACINT)all);
+        lua_concat(L, 2);
+    } else {
+        size_t len;                                  /* the table's last line break: the caller's */
+        const char *text = lua_tolstring(L, -1, &len);
+        if (len > 0 && text[len - 1] == '\n') { lua_pushlstring(L, text, len - 1); lua_remove(L, -2); }
+    }
+    lua_replace(L, base + 1);
+    lua_settop(L, base + 1);
+    return 1;
+no:
+    lua_settop(L, base);
+    return 0;
+}
+
+static int pp_render(lua_State *L)                   /* (value, depth, items, width, whole) */
 {
     PP pp;
     pp.depth = (int)lua_tointeger(L, 2);
     pp.items = (int)lua_tointeger(L, 3);
     pp.width = (int)lua_tointeger(L, 4);
+    pp.whole = lua_toboolean(L, 5);
     lua_settop(L, 1);
+    if (pp.whole && push_text_table(L, 1)) return 1;
     lua_newtable(L);
     pp.seen = 2;
     render(L, &pp, 1, 0);
     return 1;
 }
 
-static void push_rendering(lua_State *L, int idx, int depth, int items, int width)
+static void push_rendering(lua_State *L, int idx, int depth, int items, int width, int whole)
 {
     idx = lua_absindex(L, idx);
     lua_pushcfunction(L, pp_render);
@@ -293,7 +462,8 @@ static void push_rendering(lua_State *L, int idx, int depth, int items, int widt
     lua_pushinteger(L, depth);
     lua_pushinteger(L, items);
     lua_pushinteger(L, width);
-    if (lua_pcall(L, 4, 1, 0) != LUA_OK) {
+    lua_pushboolean(L, whole);
+    if (lua_pcall(L, 5, 1, 0) != LUA_OK) {
         const char *msg = lua_tostring(L, -1);
         lua_pushfstring(L, "<%s: cannot print: %s>", luaL_typename(L, idx), msg ? msg : "?");
         lua_remove(L, -2);
@@ -302,7 +472,7 @@ static void push_rendering(lua_State *L, int idx, int depth, int items, int widt
 
 void vrsh_pp_push(lua_State *L, int idx)
 {
-    push_rendering(L, idx, 4, 40, 78);
+    push_rendering(L, idx, 4, 40, 78, 1);
 }
 
 static int opt_int(lua_State *L, int opts, const char *name, int dflt, int lo, int hi)
@@ -327,7 +497,8 @@ static int l_pp_string(lua_State *L)
     int depth = opt_int(L, 2, "depth", 4, 0, 100);
     int items = opt_int(L, 2, "items", 40, 1, 100000);
     int width = opt_int(L, 2, "width", 78, 10, 10000);
-    push_rendering(L, 1, depth, items, width);
+    int whole = lua_isnoneornil(L, 2) || (lua_getfield(L, 2, "items"), lua_isnil(L, -1));
+    push_rendering(L, 1, depth, items, width, whole);
     return 1;
 }
 

@@ -59,8 +59,8 @@ test("depth and item limits, with counts of what is hidden", function()
   check(pp(deep, { depth = 0 }) == "{...} (1 item)", "depth 0: %s", pp(deep, { depth = 0 }))
   local big = {}
   for i = 1, 100 do big[i] = i end
-  local s = pp(big)
-  check(s:find("%.%.%. %(60 more%)\n}$"), "item limit 40: %s", s)
+  local s = pp({ big })
+  check(s:find("%.%.%. %(60 more%)\n  }\n}$"), "item limit 40 in a nested table: %s", s)
   check(not s:find("41"), "item 41 shown: %s", s)
   check(pp(big, { items = 3 }) == "{1, 2, 3, ... (97 more)}", "items 3: %s", pp(big, { items = 3 }))
   fails("vrsh.pp: option 'depth' must be an integer from 0 to 100 %(got %-1%)", pp, {}, { depth = -1 })
@@ -113,4 +113,56 @@ test("pp prints each value on its own line", function()
   check(os.execute(cmd), "running %s failed", cmd)
   local out = assert(io.open(path)):read("a")
   check(out == '1\n"a"\n{2}\n', "got %q", out)
+end)
+
+test("a flat table at the top is shown whole, its entries filling lines", function()
+  local big, rec = {}, {}
+  for i = 1, 1000 do big[i] = i / 4 end
+  for i = 1, 80 do rec["p" .. i] = i end
+  local s = pp(big)
+  local back = load("return " .. s)()
+  check(#back == 1000 and back[1000] == 250 and back[3] == 0.75, "the whole array does not read back")
+  local r = pp(rec)
+  check(not r:find("more"), "a record of 80 numbers is cut: %s", r)
+  local lines = select(2, r:gsub("\n", "")) + 1
+  check(lines < 80 / 3, "%d lines for 80 short entries: they do not fill lines\n%s", lines, r)
+  for line in r:gmatch("[^\n]+") do check(#line <= 78, "line longer than 78: %s", line) end
+  local back2 = load("return " .. r)()
+  for i = 1, 80 do check(back2["p" .. i] == i, "p%d lost", i) end
+  -- a truck's parameters: every one of them
+  local p = truck.new():params()
+  local text, n = pp(p), 0
+  for k in pairs(p) do n = n + 1; check(text:find(k .. " = ", 1, true), "parameter %s not shown", k) end
+  check(n >= 57, "only %d parameters", n)
+end)
+
+test("a list of records at the top is a text table; columns from rows.columns", function()
+  local rows = { columns = { "speed", "dlc" } }
+  for i = 1, 3 do rows[i] = { speed = 10 * i, dlc = i / 8, kdmin = 1 - i / 8, label = "r" .. i } end
+  local s = pp(rows)
+  local want = report.table(rows, { "speed", "dlc" })
+  check(s:sub(1, #want) == want, "not report.table's text:\n%s\nwant\n%s", s, want)
+  check(s:find("(3 rows; 2 of 4 columns shown: report.print(_, report.columns(_, true)) shows all)", 1, true),
+    "no note of the hidden columns: %s", s)
+  -- without rows.columns: every field, sorted, and no note
+  local plain = { { b = 1, a = "x" }, { a = "y", b = 2.5 } }
+  check(pp(plain) == (report.table(plain):gsub("\n$", "")), "plain records: %s", pp(plain))
+  -- not records: printed as tables as before
+  check(pp({ { 1, 2 }, { 3, 4 } }) == "{{1, 2}, {3, 4}}", "arrays of arrays: %s", pp({ { 1, 2 }, { 3, 4 } }))
+  check(pp({ { a = { 1 } } }) == "{{a = {1}}}", "a record holding a table: %s", pp({ { a = { 1 } } }))
+  check(pp({ { a = 1 }, x = 2 }) == "{{a = 1}, x = 2}", "a list with other keys: %s", pp({ { a = 1 }, x = 2 }))
+  -- nested, a list of records keeps the usual form
+  check(pp({ list = plain }):find("^{\n?%s*list = {"), "nested: %s", pp({ list = plain }))
+end)
+
+test("a result's tables print as the data: res.axles as a table in axle order", function()
+  local res = simulate(truck.new(), road.iso8608 { length = 100 }, { speed = 60 })
+  local s = pp(res.axles)
+  local head = s:match("^[^\n]+")
+  check(head:find("^name +axle +Fs +dlc +kdmin +kdmax +kdmax_peak +nu +kd_p05 +kd_p95 +liftoff$"), "header %s", head)
+  check(select(2, s:gsub("\n", "")) == 6, "header, rule, 5 axles: %s", s)
+  check(s:find("\n2 +2 +74954 +" .. report.table({ { x = res.axles[2].dlc } }, { "x" }):match("([%d.]+)\n$")),
+    "axle 2's DLC not shown as report.table would: %s", s)
+  local one = pp(res.axles[2])
+  check(one:find("dlc = " .. pp(res.axles[2].dlc), 1, true), "a record: %s", one)
 end)
