@@ -24,7 +24,7 @@ typedef struct LResult {
 } LResult;
 
 static const char *const opt_names[] = {
-    "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt", "record", NULL
+    "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt", "record", "initial", NULL
 };
 
 /* the number in field `name` of the table at idx; *given: whether the field is there */
@@ -93,7 +93,56 @@ void vrsh_sim_options(lua_State *L, int idx, SimOptions *o, const char *fname)
         luaL_error(L, "%s: option 'record' must be a boolean (got %s)", fname, luaL_typename(L, -1));
     if (t == LUA_TBOOLEAN) o->record = lua_toboolean(L, -1);
     lua_pop(L, 1);
+    if (vrsh_optfield(L, idx, "initial") != LUA_TNIL && strncmp(fname, "simulate_batch", 14) == 0)
+        luaL_error(L, "%s: option 'initial' is for simulate only (a batch job starts at rest)", fname);
+    lua_pop(L, 1);
 }
+
+/* option `initial` of the table at idx: {["<body>.<z|theta|phi>"] = m or rad,
+ * rates = {...}} into a userdata state pushed on the stack (nil pushed and
+ * NULL returned when absent) */
+static const double *initial_state(lua_State *L, int idx, const Vehicle *v)
+{
+    if (vrsh_optfield(L, idx, "initial") == LUA_TNIL) return NULL;   /* the nil stays pushed */
+    if (!lua_istable(L, -1))
+        luaL_error(L, "simulate: option 'initial' must be a table {[\"tractor.z\"] = m, ..., rates = {...}} (got %s)",
+                   luaL_typename(L, -1));
+    int it = lua_gettop(L);
+    double *y = lua_newuserdatauv(L, (size_t)v->nstate * sizeof *y, 0);
+    memset(y, 0, (size_t)v->nstate * sizeof *y);
+    char name[2 * VEH_NAMELEN];
+    for (int part = 0; part < 2; part++) {
+        int tab = it;
+        if (part == 1) {
+            if (vrsh_optfield(L, it, "rates") == LUA_TNIL) { lua_pop(L, 1); break; }
+            if (!lua_istable(L, -1)) luaL_error(L, "simulate: option 'initial': 'rates' must be a table of DOF names");
+            tab = lua_gettop(L);
+        }
+        lua_pushnil(L);
+        while (lua_next(L, tab)) {
+            lua_pop(L, 1);
+            if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "simulate: option 'initial': keys must be DOF names");
+            const char *k = lua_tostring(L, -1);
+            if (part == 0 && strcmp(k, "rates") == 0) continue;
+            int d = -1;
+            for (int i = 0; i < v->ndof && d < 0; i++)
+                if (strcmp(vehicle_dof_name(v, i, name, sizeof name), k) == 0) d = i;
+            if (d < 0) luaL_error(L, "simulate: option 'initial': unknown DOF '%s' (see res:columns() for the names)", k);
+            lua_pushvalue(L, -1);
+            lua_rawget(L, tab);
+            double x = lua_tonumber(L, -1);
+            if (lua_type(L, -1) != LUA_TNUMBER || !(fabs(x) <= 10.0))
+                luaL_error(L, "simulate: option 'initial': '%s' must be a number of at most 10 m (rad, m/s) in size", k);
+            lua_pop(L, 1);
+            y[part * v->ndof + d] = x;
+        }
+        if (part == 1) lua_pop(L, 1);
+    }
+    lua_remove(L, it);                            /* stack: ..., y */
+    return y;
+}
+
+static double record_bytes(const SimResult *res);
 
 static LResult *checkresult(lua_State *L, int idx)
 {
@@ -140,8 +189,9 @@ static int l_simulate(lua_State *L)
     /* the road pointer only now: reading the options may run Lua code (an
      * __index), which could have freed the road by hand meanwhile */
     const Road *r = lua_isnil(L, 2) ? NULL : vrsh_checkroad(L, 2);
-    SimResult *res = vrsh_sim_newresult(L, 1, 2);   /* stack: t, r, opts, result */
     const Vehicle *v = vrsh_checkvehicle(L, 1);
+    o.y0 = initial_state(L, 3, v);                  /* stack: t, r, opts, y0 (or nil) */
+    SimResult *res = vrsh_sim_newresult(L, 1, 2);   /* stack: t, r, opts, y0, result */
     char err[300];
     int st = sim_run(v, r, &o, res, err, sizeof err);
     if (st == SIM_EINTR) return luaL_error(L, "interrupted");
@@ -151,6 +201,81 @@ static int l_simulate(lua_State *L)
 }
 
 /* ---- result fields ------------------------------------------------------ */
+
+/* The nested tables of a result are read-only: each is an empty proxy whose
+ * metatable holds the data as its __index table (so reads, ipairs, #, pairs
+ * and completion see it), refuses writes, and is marked __readonly for the
+ * pretty printer; __columns gives the display order of a list of records. */
+static int ro_newindex(lua_State *L)
+{
+    lua_getmetatable(L, 1);
+    lua_getfield(L, -1, "__path");
+    const char *path = lua_tostring(L, -1);
+    return luaL_error(L, "result: %s is read-only (tried to set '%s')", path ? path : "this table",
+                      luaL_tolstring(L, 2, NULL));
+}
+
+static int ro_len(lua_State *L)
+{
+    lua_getmetatable(L, 1);
+    lua_getfield(L, -1, "__index");
+    lua_pushinteger(L, (lua_Integer)lua_rawlen(L, -1));
+    return 1;
+}
+
+static int ro_next(lua_State *L)
+{
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 2);
+    if (lua_next(L, 1)) return 2;
+    lua_pushnil(L);
+    return 1;
+}
+
+static int ro_pairs(lua_State *L)
+{
+    lua_pushcfunction(L, ro_next);
+    lua_getmetatable(L, 1);
+    lua_getfield(L, -1, "__index");
+    lua_remove(L, -2);
+    lua_pushnil(L);
+    return 3;
+}
+
+/* replace the table on the stack top by its read-only proxy; path names it
+ * in messages ("res.axles[2]"), columns (or NULL) is its display order */
+static void make_readonly(lua_State *L, const char *path, const char *const *columns)
+{
+    lua_newtable(L);                              /* stack: data, proxy */
+    lua_createtable(L, 0, 8);                     /* stack: data, proxy, mt */
+    lua_pushvalue(L, -3);
+    lua_setfield(L, -2, "__index");
+    lua_pushcfunction(L, ro_newindex);
+    lua_setfield(L, -2, "__newindex");
+    lua_pushcfunction(L, ro_len);
+    lua_setfield(L, -2, "__len");
+    lua_pushcfunction(L, ro_pairs);
+    lua_setfield(L, -2, "__pairs");
+    lua_pushboolean(L, 1);
+    lua_setfield(L, -2, "__readonly");
+    lua_pushstring(L, path);
+    lua_setfield(L, -2, "__path");
+    lua_pushliteral(L, "read-only result table");
+    lua_setfield(L, -2, "__metatable");          /* getmetatable() cannot reach the data */
+    if (columns) {
+        lua_newtable(L);
+        for (int i = 0; columns[i]; i++) { lua_pushstring(L, columns[i]); lua_rawseti(L, -2, i + 1); }
+        lua_setfield(L, -2, "__columns");
+    }
+    lua_setmetatable(L, -2);
+    lua_remove(L, -2);                            /* stack: proxy */
+}
+
+static const char *const wheel_cols[] = { "name", "axle", "side", "Fs", "dlc", "kdmin", "kdmax", "kdmax_peak",
+    "nu", "kd_p05", "kd_p95", "liftoff", NULL };
+static const char *const axle_cols[] = { "name", "axle", "Fs", "dlc", "kdmin", "kdmax", "kdmax_peak",
+    "nu", "kd_p05", "kd_p95", "liftoff", NULL };
+static const char *const susp_cols[] = { "name", "group", "side", "link", "fd", "bumpstop", "max_compression", NULL };
 
 static void setnum(lua_State *L, const char *k, double v)
 {
@@ -174,6 +299,7 @@ static void push_force_stats(lua_State *L, const ForceStats *s)
 static void push_wheels(lua_State *L, const SimResult *res)
 {
     const Vehicle *v = res->veh;
+    char path[48];
     lua_createtable(L, res->nwheel, 0);
     for (int w = 0; w < res->nwheel; w++) {
         lua_createtable(L, 0, 12);
@@ -181,20 +307,27 @@ static void push_wheels(lua_State *L, const SimResult *res)
         lua_pushinteger(L, v->taxle[w] + 1); lua_setfield(L, -2, "axle");
         lua_pushstring(L, v->ttrack[w] ? "R" : "L"); lua_setfield(L, -2, "side");
         push_force_stats(L, &res->wheel[w]);
+        snprintf(path, sizeof path, "res.wheels[%d]", w + 1);
+        make_readonly(L, path, NULL);
         lua_rawseti(L, -2, w + 1);
     }
+    make_readonly(L, "res.wheels", wheel_cols);
 }
 
 static void push_axles(lua_State *L, const SimResult *res)
 {
+    char path[48];
     lua_createtable(L, res->naxle, 0);
     for (int a = 0; a < res->naxle; a++) {
         lua_createtable(L, 0, 11);
         lua_pushfstring(L, "%d", a + 1); lua_setfield(L, -2, "name");
         lua_pushinteger(L, a + 1); lua_setfield(L, -2, "axle");
         push_force_stats(L, &res->axle[a]);
+        snprintf(path, sizeof path, "res.axles[%d]", a + 1);
+        make_readonly(L, path, NULL);
         lua_rawseti(L, -2, a + 1);
     }
+    make_readonly(L, "res.axles", axle_cols);
 }
 
 /* suspension entries: name, side by the sign of y, group (a mirror pair of
@@ -205,6 +338,7 @@ static void push_suspension(lua_State *L, const SimResult *res)
     int second[VEH_MAXLINK] = { 0 };
     for (int u = 0; u < v->nlunit; u++)
         if (v->lpair[u]) second[v->lunit[u] + 1] = 1;
+    char path[48];
     lua_createtable(L, res->nsusp, 0);
     int group = 0;
     for (int k = 0; k < res->nsusp; k++) {
@@ -219,8 +353,11 @@ static void push_suspension(lua_State *L, const SimResult *res)
         setnum(L, "fd", res->susp[k].fd);
         setnum(L, "bumpstop", res->susp[k].bumpstop);
         setnum(L, "max_compression", res->susp[k].max_compression);
+        snprintf(path, sizeof path, "res.suspension[%d]", k + 1);
+        make_readonly(L, path, NULL);
         lua_rawseti(L, -2, k + 1);
     }
+    make_readonly(L, "res.suspension", susp_cols);
 }
 
 static int r_csv(lua_State *L);
@@ -233,7 +370,7 @@ static const luaL_Reg meth[] = {
 static const char *const fields[] = {
     "wheels", "axles", "suspension", "speed", "duration", "distance", "warmup", "samples",
     "t_first", "t_last", "method", "dt", "rtol", "atol", "out_dt", "steps", "rhs_calls", "recorded",
-    "truck", "road", NULL
+    "record_bytes", "truck", "road", NULL
 };
 enum { NFIELDS = sizeof fields / sizeof fields[0] - 1, NMETH = sizeof meth / sizeof meth[0] - 1 };
 
@@ -269,6 +406,7 @@ static int r_index(lua_State *L)
         else if (strcmp(k, "steps") == 0) lua_pushinteger(L, res->steps);
         else if (strcmp(k, "rhs_calls") == 0) lua_pushinteger(L, res->nrhs);
         else if (strcmp(k, "recorded") == 0) lua_pushinteger(L, (lua_Integer)res->rec.n);
+        else if (strcmp(k, "record_bytes") == 0) lua_pushinteger(L, (lua_Integer)record_bytes(res));
         else {
             char near[120];
             if (names_closest(k, fields, sizeof fields[0], NFIELDS, 3, near, sizeof near) ||
@@ -295,11 +433,35 @@ static int r_gc(lua_State *L)
     return 0;
 }
 
+/* a factor in 4 decimals; a value that would round to 0 but is not 0 is
+ * "<1e-4", so a rare lift-off does not read as none */
+static const char *fmt4(char *buf, size_t len, double x)
+{
+    if (x == 0.0) snprintf(buf, len, "0");
+    else if (fabs(x) < 0.00005) snprintf(buf, len, "<1e-4");
+    else snprintf(buf, len, "%.4f", x);
+    return buf;
+}
+
+/* "12.3 MB" */
+static const char *fmtbytes(char *buf, size_t len, double b)
+{
+    if (b >= 1e9) snprintf(buf, len, "%.3g GB", b / 1e9);
+    else if (b >= 1e6) snprintf(buf, len, "%.3g MB", b / 1e6);
+    else snprintf(buf, len, "%.3g kB", b / 1e3);
+    return buf;
+}
+
+static double record_bytes(const SimResult *res)
+{
+    return (double)res->rec.nchunks * (double)SIM_CHUNK_BYTES;
+}
+
 static int r_tostring(lua_State *L)
 {
     const SimResult *res = &checkresult(L, 1)->res;
     luaL_Buffer b;
-    char line[200];
+    char line[300], f[6][16];
     luaL_buffinit(L, &b);
     if (res->method == SIM_RK4)
         snprintf(line, sizeof line, "result: %g km/h, %.6g s (%.6g m), warm-up %.4g s, %zu samples, rk4 dt %g s\n",
@@ -309,11 +471,17 @@ static int r_tostring(lua_State *L)
                  res->speed * 3.6, res->duration, res->distance, res->warmup, res->samples,
                  sim_method_names[res->method], res->rtol);
     luaL_addstring(&b, line);
-    luaL_addstring(&b, "axle   Fs/kN    DLC   kdmin   kdmax      nu  liftoff");
+    if (res->rec.n > 0)
+        snprintf(line, sizeof line, "record: %zu rows x %d columns, %s\n", res->rec.n, res->rec.ncol,
+                 fmtbytes(f[0], sizeof f[0], record_bytes(res)));
+    else snprintf(line, sizeof line, "record: none (record = false)\n");
+    luaL_addstring(&b, line);
+    luaL_addstring(&b, "axle   Fs/kN     DLC   kdmin   kdmax  kdmax_peak      nu  liftoff");
     for (int a = 0; a < res->naxle; a++) {
         const ForceStats *s = &res->axle[a];
-        snprintf(line, sizeof line, "\n%4d %7.2f %6.4f %7.4f %7.4f %7.4f %8.4f", a + 1, s->Fs / 1000,
-                 s->dlc, s->kdmin, s->kdmax, s->nu, s->liftoff);
+        snprintf(line, sizeof line, "\n%4d %7.2f %7s %7s %7s %11s %7s %8s", a + 1, s->Fs / 1000,
+                 fmt4(f[0], 16, s->dlc), fmt4(f[1], 16, s->kdmin), fmt4(f[2], 16, s->kdmax),
+                 fmt4(f[3], 16, s->kdmax_peak), fmt4(f[4], 16, s->nu), fmt4(f[5], 16, s->liftoff));
         luaL_addstring(&b, line);
     }
     luaL_pushresult(&b);

@@ -82,11 +82,57 @@ test("result shapes", function()
   near(res.wheels[6].kdmax_peak, mx / Fs, 1e-12)
   local t = res:series("t")
   near(t[1], res.t_first, 0, 1e-12); near(t[#t], res.t_last, 0, 1e-12); near(t[2] - t[1], 1e-3, 1e-9)
-  check(tostring(res):find("axle +Fs/kN +DLC +kdmin +kdmax +nu +liftoff"), "tostring: %s", tostring(res))
-  check(select(2, tostring(res):gsub("\n", "")) == 6, "tostring lines: %s", tostring(res))
+  check(tostring(res):find("axle +Fs/kN +DLC +kdmin +kdmax +kdmax_peak +nu +liftoff"), "tostring: %s", tostring(res))
+  check(select(2, tostring(res):gsub("\n", "")) == 7, "tostring lines: %s", tostring(res))
   check(res.truck.KT1 == 8.9665e5 and getmetatable(res.road).__name == "vrsh.road", "truck/road kept")
   fails("result: unknown field 'wheel' %(did you mean wheels", function() return res.wheel end)
   fails("read%-only", function() res.speed = 3 end)
+end)
+
+test("tostring(res): the peak factor, the record's size, rare values not rounded to 0", function()
+  local res = simulate(truck.new(), road.iso8608 { class = "D", length = 200, seed = 3 }, { speed = 72 })
+  local text = tostring(res)
+  -- each axle line: Fs DLC kdmin kdmax kdmax_peak nu liftoff, as the fields say
+  for a = 1, 5 do
+    local ax = res.axles[a]
+    local line = text:match("\n +" .. a .. " ([^\n]+)")
+    check(line, "no line for axle %d in\n%s", a, text)
+    local cells = {}
+    for c in line:gmatch("%S+") do cells[#cells + 1] = c end
+    local want = { ax.Fs / 1000, ax.dlc, ax.kdmin, ax.kdmax, ax.kdmax_peak, ax.nu, ax.liftoff }
+    for i, w in ipairs(want) do
+      local c = cells[i]
+      if c == "<1e-4" then check(w > 0 and w < 5e-5, "axle %d cell %d '<1e-4' for %g", a, i, w)
+      else near(tonumber(c), w, 0, i == 1 and 0.005 or 5e-5, "axle " .. a .. " cell " .. i) end
+    end
+  end
+  check(res.axles[2].kdmax_peak > res.axles[2].kdmax, "this road's peak (%g) should pass Eq. 11 (%g)",
+    res.axles[2].kdmax_peak, res.axles[2].kdmax)
+  local mb = tonumber(text:match("record: %d+ rows x 31 columns, ([%d.]+) MB"))
+  check(mb and math.abs(mb - res.record_bytes / 1e6) < 0.01 * mb, "record size in\n%s (%d bytes)", text, res.record_bytes)
+  check(res.record_bytes >= res.recorded * 31 * 8 and res.record_bytes < res.recorded * 31 * 8 + 2 ^ 21 + 1,
+    "record_bytes %d for %d rows", res.record_bytes, res.recorded)
+  check(tostring(simulate(truck.new(), road.iso8608 { length = 100 }, { speed = 50, record = false }))
+    :find("record: none"), "no record")
+end)
+
+test("the nested tables of a result are read-only, and read like tables", function()
+  local res = simulate(truck.new(), road.iso8608 { class = "C", length = 100, seed = 2 }, { speed = 60 })
+  local dlc = res.axles[2].dlc
+  fails("result: res%.axles%[2%] is read%-only %(tried to set 'dlc'%)", function() res.axles[2].dlc = 9 end)
+  fails("result: res%.axles is read%-only %(tried to set '2'%)", function() res.axles[2] = {} end)
+  fails("result: res%.wheels%[3%] is read%-only", function() res.wheels[3].name = "x" end)
+  fails("result: res%.suspension is read%-only", function() table.insert(res.suspension, 1) end)
+  fails("protected metatable", function() setmetatable(res.axles, nil) end)
+  check(getmetatable(res.axles) == "read-only result table", "getmetatable reaches the data")
+  check(res.axles[2].dlc == dlc and report.json(res):find(string.format('"dlc": %s', report.number(dlc)), 1, true),
+    "the value changed or report.json does not write it")
+  -- reading: #, ipairs, pairs, fields
+  check(#res.axles == 5 and #res.wheels == 10 and #res.suspension == 6, "lengths")
+  local n, keys = 0, 0
+  for i, a in ipairs(res.axles) do n = n + 1; check(a.axle == i, "axle %d", i) end
+  for _ in pairs(res.wheels[1]) do keys = keys + 1 end
+  check(n == 5 and keys == 12, "ipairs %d, pairs %d keys", n, keys)
 end)
 
 test("identical tracks give no roll; swapped tracks mirror", function()
