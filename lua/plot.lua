@@ -220,6 +220,7 @@ local function curves_from_rows(fname, o)
       end
       local label = o.by and ((#ys > 1 and (yk .. " ") or "") .. tostring(o.by) .. " " .. tostring(g)) or yk
       c.title = label
+      c.group = o.by and tostring(g) or nil
       out[#out + 1] = c
     end
   end
@@ -227,6 +228,24 @@ local function curves_from_rows(fname, o)
 end
 
 local styles = { lines = "lines", linespoints = "linespoints", points = "points" }
+
+-- the text plot's point markers: gnuplot's dumb terminal marks curve k with
+-- the letter A, B, C ... -- which reads as class A, B, C on a plot of
+-- classes B, C, D.  A curve is marked with the first character of its group
+-- (or title) when those differ from curve to curve, else with 1, 2, 3 ...
+local function markers(curves)
+  local out, seen, ok = {}, {}, true
+  for i, c in ipairs(curves) do
+    local ch = tostring(c.group or c.title or ""):match("^%w")
+    if not ch or seen[ch] then ok = false; break end
+    seen[ch] = true
+    out[i] = ch
+  end
+  if ok then return out end
+  local digits = "123456789abcdefghijklmnopqrstuvwxyz"
+  for i = 1, #curves do out[i] = digits:sub((i - 1) % #digits + 1, (i - 1) % #digits + 1) end
+  return out
+end
 
 -- plot.curves{curves = {{x=, y=, title=, yerr=}, ...} | rows=, x=, y=, by=, yerr=,
 --             file=, size=, title=, xlabel=, ylabel=, xrange=, yrange=, logx=,
@@ -265,6 +284,7 @@ function M.curves(o)
     end
   end
   local plots = {}
+  local marks = kind == "dumb" and markers(curves) or {}
   for i, c in ipairs(curves) do
     if type(c) ~= "table" or type(c.x) ~= "table" or type(c.y) ~= "table" then
       error(fmt("%s: curve %d must be {x = {...}, y = {...}}", fname, i), 2)
@@ -282,7 +302,8 @@ function M.curves(o)
     body[#body + 1] = concat(lines, "\n")
     local t = c.title and ("title " .. gpq(c.title)) or "notitle"
     local st = c.yerr and "yerrorlines" or (c.style or style)
-    plots[#plots + 1] = fmt("$d%d using 1:2%s with %s %s", i, c.yerr and ":3" or "", st, t)
+    local pt = marks[i] and st ~= "lines" and fmt(" pt %s", gpq(marks[i])) or ""
+    plots[#plots + 1] = fmt("$d%d using 1:2%s with %s%s %s", i, c.yerr and ":3" or "", st, pt, t)
   end
   for i, h in ipairs(o.hlines or {}) do
     local y = type(h) == "number" and h or (type(h) == "table" and h.y)
@@ -292,7 +313,10 @@ function M.curves(o)
   end
   body[#body + 1] = "plot " .. concat(plots, ", \\\n     ")
   local r = run(fname, concat(body, "\n"), kind, o.file, size)
-  if kind == "dumb" and o.print ~= false then io.write(r); io.stdout:flush(); return nil end
+  if kind == "dumb" and o.print ~= false then
+    io.write(r, r:sub(-1) == "\n" and "" or "\n"); io.stdout:flush()
+    return                                   -- nothing, so the session prints nothing after it
+  end
   return r
 end
 
@@ -316,12 +340,24 @@ function M.series(res, names, o)
   end
   local ok, t = pcall(res.series, res, "t")
   if not ok then error(fmt("%s: %s", fname, tostring(t)), 2) end
-  local curves, allforce = {}, true
+  -- what each column is, from the vehicle's own names (any layout)
+  local kinds = {}
+  for _, w in ipairs(res.wheels or {}) do kinds["F" .. w.name] = "force" end
+  for _, l in ipairs(res.suspension or {}) do kinds["D" .. l.name] = "compression" end
+  local okp, points = pcall(function() return res.points end)   -- (results before ride comfort had none)
+  for _, p in ipairs(okp and points or {}) do kinds["A" .. p.name] = "acceleration" end
+  local labels = { force = "wheel force (kN)", compression = "suspension compression (m)", z = "bounce (m)",
+    theta = "pitch (rad)", phi = "roll (rad)", acceleration = "vertical acceleration (m/s^2)" }
+  local curves, ylabels, seen = {}, {}, {}
   for i, name in ipairs(names) do
     local sok, s = pcall(res.series, res, name)
     if not sok then error(fmt("%s: %s", fname, tostring(s)), 2) end
-    local force = type(name) == "string" and name:match("^F%d[LR]$") ~= nil
-    allforce = allforce and force
+    local kind = kinds[name] or (type(name) == "string" and name:match("%.(%a+)$"))
+    if not kind and not next(kinds) and type(name) == "string" then   -- a stand-in without names
+      kind = ({ F = "force", D = "compression", A = "acceleration" })[name:sub(1, 1)]
+    end
+    local force = kind == "force"
+    if labels[kind] and not seen[kind] then seen[kind] = true; ylabels[#ylabels + 1] = labels[kind] end
     local c = { x = {}, y = {}, title = name }
     for k = 1, #t do
       local tk = t[k]
@@ -333,7 +369,7 @@ function M.series(res, names, o)
     curves[i] = c
   end
   local opts = { curves = curves, file = o.file, size = o.size, title = o.title, print = o.print,
-    xlabel = o.xlabel or "time (s)", ylabel = o.ylabel or (allforce and "wheel force (kN)" or nil),
+    xlabel = o.xlabel or "time (s)", ylabel = o.ylabel or (#ylabels > 0 and concat(ylabels, ", ") or nil),
     style = "lines", yrange = o.yrange, xrange = o.xrange }
   return M.curves(opts)
 end

@@ -159,3 +159,35 @@ if type(simulate) == "function" and type(truck) == "table" and type(road) == "ta
           "kN axis:\n%s", txt)
   end)
 end
+
+test("text plots: curves marked by their group, no value returned, y labels from the vehicle's names", function()
+  local rows = {}
+  for _, c in ipairs { "B", "C", "D" } do
+    for v = 10, 50, 20 do rows[#rows + 1] = { class = c, speed = v, dlc = ({ B = 0.1, C = 0.2, D = 0.4 })[c] + v / 1000 } end
+  end
+  local txt = plot.curves { rows = rows, x = "speed", y = "dlc", by = "class", size = { 70, 20 }, print = false }
+  -- the key shows each curve with its marker: class B with B, not gnuplot's A for the first curve
+  for _, c in ipairs { "B", "C", "D" } do
+    check(txt:find("class " .. c .. " [^%w\n]*" .. c .. "[^%w\n]*\n"), "class %s not marked %s:\n%s", c, c, txt)
+  end
+  check(not txt:find("class B [^%w\n]*A"), "class B marked A:\n%s", txt)
+  -- groups whose first characters clash are numbered
+  local r2 = { { g = "low", x = 1, y = 1 }, { g = "low", x = 2, y = 2 }, { g = "lower", x = 1, y = 2 }, { g = "lower", x = 2, y = 3 } }
+  local t2 = plot.curves { rows = r2, x = "x", y = "y", by = "g", size = { 60, 16 }, print = false }
+  check(t2:find("g low [^%w\n]*1[^%w\n]*\n") and t2:find("g lower [^%w\n]*2[^%w\n]*\n"), "numbered markers:\n%s", t2)
+  -- printed: the call returns nothing, so the session prints no "nil" after it
+  local path = tmpname(".txt")
+  local cmd = string.format("%s -q -e 'print(select(\"#\", plot.curves{curves = {{x = {1, 2}, y = {1, 2}}}, size = {40, 10}}))' > %s",
+    os.getenv("VRSH") or "./vrsh", path)
+  check(os.execute(cmd), "%s failed", cmd)
+  local out = assert(io.open(path)):read("a")
+  check(out:match("\n0\n$"), "plot.curves printed returns values:\n%s", out)
+  -- a real result: the y label comes from what the columns are, for any vehicle
+  local res = simulate(truck.new("rigid2"), road.iso8608 { length = 60 }, { speed = 50 })
+  local svg = tmpname(".svg")
+  plot.series(res, { "D" .. res.suspension[1].name }, { file = svg })
+  check(io.open(svg):read("a"):find("suspension compression (m)", 1, true), "no compression label")
+  plot.series(res, { "body.z", "F" .. res.wheels[1].name }, { file = svg })
+  local s = io.open(svg):read("a")
+  check(s:find("bounce (m), wheel force (kN)", 1, true), "mixed columns: both units in the label")
+end)
