@@ -15,6 +15,14 @@ local susp_metrics = { "bumpstop", "max_compression" }
 
 -- helpers --------------------------------------------------------------------
 
+-- the column of metric m for axle or wheel `which` (2, "2L"): dlc2, kdmin2L;
+-- a metric whose name ends in a digit gets "_" first, so kd_p05_2 is the
+-- 5th percentile on axle 2, not "percentile 0.52"
+local function column(m, which)
+  return m:match("%d$") and (m .. "_" .. which) or (m .. which)
+end
+M.column = column
+
 local suggest = require "vrsh.suggest"
 
 local function check_options(fname, o, known)
@@ -183,7 +191,7 @@ local function aggregate(row, results, wheels)
       local xs = {}
       for s = 1, n do xs[s] = axles[s][a][m] end
       local mu, sd = mean_sd(xs)
-      row[m .. a], row[m .. a .. "_sd"] = mu, sd
+      row[column(m, a)], row[column(m, a) .. "_sd"] = mu, sd
       if worst == nil or (lower_worse[m] and mu < worst) or (not lower_worse[m] and mu > worst) then
         worst, wsd, wa = mu, sd, a
       end
@@ -193,7 +201,7 @@ local function aggregate(row, results, wheels)
       for w, name in ipairs(wheel_names) do
         local xs = {}
         for s = 1, n do xs[s] = wh[s][w][m] end
-        row[m .. name], row[m .. name .. "_sd"] = mean_sd(xs)
+        row[column(m, name)], row[column(m, name) .. "_sd"] = mean_sd(xs)
       end
     end
   end
@@ -203,7 +211,7 @@ local function aggregate(row, results, wheels)
       local xs = {}
       for s = 1, n do xs[s] = susp[s][k][m] end
       local mu, sd = mean_sd(xs)
-      if wheels then row[m .. name], row[m .. name .. "_sd"] = mu, sd end
+      if wheels then row[column(m, name)], row[column(m, name) .. "_sd"] = mu, sd end
       if worst == nil or mu > worst then worst, wsd = mu, sd end
     end
     -- a vehicle without bump stops or clearances never touches one
@@ -293,7 +301,7 @@ local function violation(row, limits)
       if row[m] > lim then return fmt("%s %.4g > %g", m, row[m], lim) end
     else
       for a = 1, row.axles do
-        local x = row[m .. a]
+        local x = row[column(m, a)]
         if x ~= x then return fmt("%s on axle %d is nan", m, a) end
         if lower_worse[m] and x < lim then return fmt("%s %.4g < %g on axle %d", m, x, lim, a) end
         if not lower_worse[m] and x > lim then return fmt("%s %.4g > %g on axle %d", m, x, lim, a) end

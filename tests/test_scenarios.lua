@@ -159,8 +159,8 @@ test("fig6_7: files; factors scale with the ISO 8608 amplitude", function()
     for _, r in ipairs(grid) do
       if r.speed == v then
         for a = 1, 5 do
-          check(r["kdmin" .. a] <= r["kd_p05" .. a] and r["kd_p05" .. a] < 1 and r["kd_p95" .. a] > 1
-                and r["kd_p95" .. a] <= r["kdmax_peak" .. a] + 1e-12,
+          check(r["kdmin" .. a] <= r["kd_p05_" .. a] and r["kd_p05_" .. a] < 1 and r["kd_p95_" .. a] > 1
+                and r["kd_p95_" .. a] <= r["kdmax_peak" .. a] + 1e-12,
                 "%s %d km/h axle %d: kdmin <= p05 < 1 < p95 <= peak", r.class, v, a)
         end
       end

@@ -243,6 +243,13 @@ if have_model and have_batch then
     check(rows[2].dlc2 == direct.axles[2].dlc and rows[2].kdmin3L == direct.wheels[5].kdmin,
           "KT x2 row vs direct run: %.17g %.17g", rows[2].dlc2, direct.axles[2].dlc)
     check(rows[2].nu > rows[1].nu, "stiffer tyres, higher nu (%g vs %g)", rows[2].nu, rows[1].nu)
+    -- percentile columns keep the axle apart from the percentile
+    check(rows[2].kd_p05_2 == direct.axles[2].kd_p05 and rows[2].kd_p95_3L == direct.wheels[5].kd_p95
+          and rows[2].kd_p05_2_sd == 0, "kd_p05_2 / kd_p95_3L")
+    for k in pairs(rows[2]) do
+      check(not k:match("^kd_p%d%d%d"), "ambiguous column %s", k)
+    end
+    check(sweep.column("kd_p95", 4) == "kd_p95_4" and sweep.column("dlc", "2L") == "dlc2L", "sweep.column")
   end)
 
   test("simulate_batch: 1 and 2 workers give identical results", function()
