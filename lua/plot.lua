@@ -430,6 +430,19 @@ function M.frf(o)
   return r, rp
 end
 
+-- plot.fleet{fleet_result, what = "weighted" | "repeatability", file =, ...}:
+-- W(x) along the road with its 95th percentiles, or the repeatability matrix
+-- as a heat map (lua/fleet.lua draws them; the heat map through run here)
+function M.fleet(o)
+  return require("vrsh.fleet").plot(o, function(body, file, size, title)
+    local kind = output_kind("plot.fleet", file)
+    local sz = check_size("plot.fleet", size, kind)
+    local r = run("plot.fleet", "set title " .. gpq(title) .. "\n" .. body, kind, file, sz)
+    if kind == "dumb" then io.write(r); io.stdout:flush(); return nil end
+    return r
+  end)
+end
+
 -- plot.roadfriendly(result [, opts]): the transient of t:roadfriendly with its
 -- peaks and envelope (lua/roadfriendly.lua draws it)
 function M.roadfriendly(r, o) return require("vrsh.roadfriendly").plot(r, o) end

@@ -33,6 +33,7 @@ int vrsh_openlibs(lua_State *L)
     vrsh_open_road(L);
     vrsh_open_sim(L);
     vrsh_open_batch(L);
+    vrsh_open_fleet(L);
     vrsh_open_print(L);
     vrsh_open_complete(L);
     vrsh_open_host(L);

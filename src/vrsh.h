@@ -13,6 +13,7 @@ int vrsh_open_road(lua_State *L);    /* l_road.c:  global `road`             */
 int vrsh_open_linear(lua_State *L); /* l_linear.c: t:modes, t:frf, global `spectral` */
 int vrsh_open_sim(lua_State *L);     /* l_sim.c:   global `simulate`, results */
 int vrsh_open_batch(lua_State *L);   /* l_batch.c: global `simulate_batch` */
+int vrsh_open_fleet(lua_State *L);   /* l_fleet.c: global `fleet`            */
 
 /* l_road.c: the road userdata (metatable "vrsh.road"; struct Road is in road.h).
  * checkroad raises a Lua error unless idx holds a live road (toroad returns
