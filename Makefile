@@ -65,7 +65,7 @@ vrsh-debug: $(LUA_OBJ) $(CORE_OBJ) $(B)/embedded.o
 # clang): tests/fuzz/regress.c feeds each file of tests/fuzz/corpus to the
 # fuzz target.  `make fuzz [FUZZ_TIME=s]` runs libFuzzer itself (clang); new
 # inputs and crashes go to tests/fuzz/out/ (not in git).
-# Two targets: profile (the CSV/ERD readers, corpus tests/fuzz/corpus) and
+# Two targets: profile (the CSV, ERD and OpenCRG readers, corpus tests/fuzz/corpus) and
 # strtod (the readers' fast number parser against strtod, corpus-strtod).
 FUZZ_SRC := tests/fuzz/fuzz_profile.c
 CTESTS   += $(B)/tests/test_fuzz_corpus $(B)/tests/test_fuzz_strtod_corpus
@@ -79,8 +79,9 @@ FUZZ_TARGET ?= profile
 FUZZ_CC     ?= clang
 FUZZ_FLAGS  := -std=c99 -g -O1 -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600 -Isrc \
                -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-FUZZ_CORE   := src/profile_io.c src/road.c src/interrupt.c
-build-fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_CORE) src/profile_io.h src/road.h
+FUZZ_CORE   := src/profile_io.c src/profile_csv.c src/profile_erd.c src/profile_sink.c src/crg.c src/lines.c \
+               src/road.c src/interrupt.c
+build-fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_CORE) src/profile_io.h src/profile_priv.h src/crg.h src/lines.h src/road.h
 	@mkdir -p build-fuzz
 	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(FUZZ_CORE) -lm
 fuzz: build-fuzz/fuzz_$(FUZZ_TARGET)

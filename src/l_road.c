@@ -1,7 +1,9 @@
 /* l_road.c — the Lua binding of roads: global `road` (constructors) and the
  * `vrsh.road` userdata (methods, + and tostring).  Thin: checks arguments,
- * calls the C core (road.c, iso8608.c, profile_io.c, road_analysis.c). */
+ * calls the C core (road.c, iso8608.c, road_analysis.c); road.load and
+ * r:save are in l_road_io.c. */
 #include "vrsh.h"
+#include "l_road.h"
 #include "road.h"
 #include "iso8608.h"
 #include "profile_io.h"
@@ -53,6 +55,11 @@ static LRoad *newroad(lua_State *L)
 void vrsh_pushroad(lua_State *L, Road *r)
 {
     newroad(L)->r = r;
+}
+
+Road **vrsh_road_slot(lua_State *L)
+{
+    return &newroad(L)->r;
 }
 
 /* number option: def when absent; must lie in [lo, hi] (strict when open) */
@@ -178,6 +185,11 @@ static int optchoice(lua_State *L, int t, const char *fn, const char *key, const
     return luaL_error(L, "%s: option '%s' must be %s (got '%s')", fn, key, lua_tostring(L, -1), v);
 }
 
+int vrsh_road_choice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[])
+{
+    return optchoice(L, t, fn, key, def, list);
+}
+
 static int road_l_iso8608(lua_State *L)
 {
     static const char *const names[] = { "class", "Gd0", "w", "length", "dx", "band", "seed", "tracks",
@@ -284,60 +296,7 @@ static int road_l_bump(lua_State *L)
     return 1;
 }
 
-static double unit_opt(lua_State *L, int t, const char *fn, const char *key)
-{
-    if (vrsh_optfield(L, t, key) == LUA_TNIL) { lua_pop(L, 1); return 0.0; }
-    const char *u = lua_tostring(L, -1);
-    double m = lua_type(L, -1) == LUA_TSTRING ? profile_unit(u) : 0.0;
-    if (!m) luaL_error(L, "%s: option '%s' must be 'm', 'cm', 'mm', 'um', 'in' or 'ft' (got %s)", fn, key,
-                       lua_type(L, -1) == LUA_TSTRING ? u : luaL_typename(L, -1));
-    lua_pop(L, 1);
-    return m;
-}
-
-static int road_l_load(lua_State *L)
-{
-    static const char *const names[] = { "units", "xunits", NULL };
-    const char *fn = "road.load";
-    const char *path = luaL_checkstring(L, 1);
-    ProfileOpts o = { 0.0, 0.0 };
-    if (!lua_isnoneornil(L, 2)) {
-        vrsh_checkopts(L, 2, fn, names, VRSH_OPTS_ONE);
-        o.hscale = unit_opt(L, 2, fn, "units");
-        o.xscale = unit_opt(L, 2, fn, "xunits");
-    }
-    char err[512];
-    LRoad *u = newroad(L);
-    u->r = profile_load(path, &o, err, sizeof err);
-    if (!u->r && strcmp(err, "interrupted") == 0) luaL_error(L, "interrupted");
-    if (!u->r) luaL_error(L, "%s: %s", fn, err);
-    return 1;
-}
-
 /* ---- methods ---------------------------------------------------------- */
-
-static int m_save(lua_State *L)
-{
-    static const char *const names[] = { "format", NULL };
-    static const char *const formats[] = { "csv", "erd", NULL };
-    const char *fn = "road:save";
-    Road *r = vrsh_checkroad(L, 1);
-    const char *path = luaL_checkstring(L, 2);
-    int fmt = -1;
-    if (!lua_isnoneornil(L, 3)) {
-        vrsh_checkopts(L, 3, fn, names, VRSH_OPTS_ONE);
-        if (vrsh_optfield(L, 3, "format") != LUA_TNIL) { lua_pop(L, 1); fmt = optchoice(L, 3, fn, "format", "csv", formats); }
-        else lua_pop(L, 1);
-    }
-    if (fmt < 0) {   /* from the extension */
-        size_t L2 = strlen(path);
-        fmt = L2 >= 4 && (strcmp(path + L2 - 4, ".erd") == 0 || strcmp(path + L2 - 4, ".ERD") == 0) ? PROFILE_ERD : PROFILE_CSV;
-    }
-    char err[512];
-    if (profile_save(r, path, fmt, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
-    lua_settop(L, 1);
-    return 1;
-}
 
 static int m_slice(lua_State *L)
 {
@@ -493,14 +452,65 @@ static int m_classify(lua_State *L)
     return 1;
 }
 
+/* a segment length: metres, or a string "0.1mi", "100 m", "1km", "528ft" */
+static double segment_opt(lua_State *L, int t, const char *fn)
+{
+    int ty = vrsh_optfield(L, t, "segment");
+    double seg = 0.0;
+    if (ty == LUA_TNUMBER) seg = lua_tonumber(L, -1);
+    else if (ty == LUA_TSTRING) {
+        const char *s = lua_tostring(L, -1);
+        char *end;
+        double v = strtod(s, &end);
+        while (*end == ' ') end++;
+        double m = end > s && *end ? profile_unit(end) : 0.0;
+        if (end == s || !*end || !m)
+            luaL_error(L, "%s: option 'segment' must be metres or a length with its unit like '0.1mi', '100m', '1km', '528ft' (got '%s')", fn, s);
+        seg = v * m;
+    } else if (ty != LUA_TNIL)
+        luaL_error(L, "%s: option 'segment' must be metres or a string like '0.1mi' (got %s)", fn, luaL_typename(L, -1));
+    lua_pop(L, 1);
+    if (ty != LUA_TNIL && !(seg > 0 && isfinite(seg))) {
+        char b[32];
+        luaL_error(L, "%s: option 'segment' must be > 0 m (got %s)", fn, vrsh_fmtnum(b, sizeof b, seg));
+    }
+    return seg;
+}
+
 static int m_iri(lua_State *L)
 {
+    static const char *const names[] = { "segment", NULL };
+    const char *fn = "road:iri";
     Road *r = vrsh_checkroad(L, 1);
-    double iri[2];
+    double seg = 0.0;
     char err[200];
-    if (road_iri(r, iri, err, sizeof err) != 0) luaL_error(L, "road:iri: %s", err);
-    lua_createtable(L, 0, 2);
-    setnum(L, "left", iri[0]); setnum(L, "right", iri[1]);
+    if (!lua_isnoneornil(L, 2)) {
+        vrsh_checkopts(L, 2, fn, names, VRSH_OPTS_ONE);
+        seg = segment_opt(L, 2, fn);
+    }
+    if (seg == 0.0) {                              /* the whole road */
+        double iri[2], hri;
+        if (road_iri(r, iri, err, sizeof err) != 0 || road_hri(r, &hri, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
+        lua_createtable(L, 0, 4);
+        setnum(L, "left", iri[0]); setnum(L, "right", iri[1]);
+        setnum(L, "mean", 0.5 * (iri[0] + iri[1])); setnum(L, "hri", hri);
+        return 1;
+    }
+    static const char *const cols[] = { "from", "to", "left", "right", "mean", "hri" };
+    size_t cap = road_iri_nseg(r, seg), n;
+    if (cap > IRI_MAXSEG) luaL_error(L, "%s: more than %d segments of %f m", fn, IRI_MAXSEG, seg);
+    IriSegment *sg = lua_newuserdatauv(L, cap * sizeof *sg, 0);     /* Lua's memory: nothing leaks */
+    if (road_iri_segments(r, seg, sg, cap, &n, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
+    lua_createtable(L, (int)n, 1);
+    for (size_t k = 0; k < n; k++) {
+        lua_createtable(L, 0, 6);
+        double v[6] = { sg[k].from, sg[k].to, sg[k].iri[0], sg[k].iri[1], 0.5 * (sg[k].iri[0] + sg[k].iri[1]), sg[k].hri };
+        for (int c = 0; c < 6; c++) { lua_pushnumber(L, v[c]); lua_setfield(L, -2, cols[c]); }
+        lua_rawseti(L, -2, (lua_Integer)k + 1);
+    }
+    lua_createtable(L, 6, 0);                      /* report's column order */
+    for (int c = 0; c < 6; c++) { lua_pushstring(L, cols[c]); lua_rawseti(L, -2, c + 1); }
+    lua_setfield(L, -2, "columns");
     return 1;
 }
 
@@ -612,7 +622,7 @@ static const luaL_Reg funcs[] = {
     { "flat", road_l_flat },
     { "profile", road_l_profile },
     { "bump", road_l_bump },
-    { "load", road_l_load },
+    { "load", vrsh_road_load },
     { NULL, NULL }
 };
 
@@ -621,7 +631,7 @@ static const luaL_Reg meth[] = {
     { "eval", m_eval },
     { "samples", m_samples },
     { "info", m_info },
-    { "save", m_save },
+    { "save", vrsh_road_save },
     { "slice", m_slice },
     { "psd", m_psd },
     { "coherence", m_coherence },

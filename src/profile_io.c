@@ -1,7 +1,9 @@
-/* profile_io.c — CSV and ERD road profiles: streaming reader with a
- * file:line message for every malformed input, atomic writer. */
+/* profile_io.c — road profile files: which format a file is (CSV, ERD,
+ * OpenCRG) and which options it takes, units, the number parser the readers
+ * share, and the atomic writer of every format. */
 #include "profile_io.h"
-#include "interrupt.h"
+#include "profile_priv.h"
+#include "crg.h"
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -9,16 +11,25 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 double profile_unit(const char *u)
 {
     static const struct { const char *name; double m; } units[] = {
-        { "m", 1.0 }, { "cm", 0.01 }, { "mm", 0.001 }, { "um", 1e-6 },
-        { "in", 0.0254 }, { "ft", 0.3048 }, { NULL, 0 } };
+        { "m", 1.0 }, { "metre", 1.0 }, { "metres", 1.0 }, { "meter", 1.0 }, { "meters", 1.0 },
+        { "cm", 0.01 }, { "centimetre", 0.01 }, { "centimetres", 0.01 }, { "centimeter", 0.01 }, { "centimeters", 0.01 },
+        { "mm", 0.001 }, { "millimetre", 0.001 }, { "millimetres", 0.001 }, { "millimeter", 0.001 }, { "millimeters", 0.001 },
+        { "um", 1e-6 }, { "\xc2\xb5m", 1e-6 }, { "\xce\xbcm", 1e-6 }, { "micron", 1e-6 }, { "microns", 1e-6 },
+        { "micrometre", 1e-6 }, { "micrometres", 1e-6 }, { "micrometer", 1e-6 }, { "micrometers", 1e-6 },
+        { "in", 0.0254 }, { "inch", 0.0254 }, { "inches", 0.0254 },
+        { "ft", 0.3048 }, { "foot", 0.3048 }, { "feet", 0.3048 },
+        { "km", 1000.0 }, { "kilometre", 1000.0 }, { "kilometres", 1000.0 }, { "kilometer", 1000.0 }, { "kilometers", 1000.0 },
+        { "mi", 1609.344 }, { "mile", 1609.344 }, { "miles", 1609.344 },
+        { NULL, 0 } };
     for (int i = 0; units[i].name; i++)
-        if (strcmp(u, units[i].name) == 0) return units[i].m;
+        if (strcasecmp(u, units[i].name) == 0) return units[i].m;
     return 0.0;
 }
 
@@ -70,351 +81,54 @@ double profile_strtod(const char *s, char **end)
     return neg ? -v : v;
 }
 
-/* growable columns */
-typedef struct Cols { double *v[3]; size_t n, cap; } Cols;
+/* the options each format takes */
+static const struct { unsigned bit; const char *name; } optnames[] = {
+    { PO_UNITS, "units" }, { PO_XUNITS, "xunits" }, { PO_MISSING, "missing" }, { PO_SEP, "sep" },
+    { PO_DECIMAL, "decimal" }, { PO_COLUMNS, "columns" }, { PO_CHANNELS, "channels" }, { PO_DX, "dx" },
+    { PO_REVERSE, "reverse" }, { PO_V, "v" }, { PO_MAXSTEP, "max_step" }, { 0, NULL } };
 
-static int cols_push(Cols *c, const double *val, int k)
+enum { FMT_CSV, FMT_ERD, FMT_CRG };
+
+static int check_options(const char *path, int fmt, const ProfileOpts *o, char *err, size_t errlen)
 {
-    if (c->n == c->cap) {
-        size_t nc = c->cap ? 2 * c->cap : 4096;
-        for (int j = 0; j < k; j++) {
-            double *p = realloc(c->v[j], nc * sizeof(double));
-            if (!p) return -1;
-            c->v[j] = p;
-        }
-        c->cap = nc;
+    static const unsigned allowed[3] = {
+        PO_UNITS | PO_XUNITS | PO_MISSING | PO_SEP | PO_DECIMAL | PO_COLUMNS | PO_DX | PO_REVERSE | PO_MAXSTEP,
+        PO_UNITS | PO_XUNITS | PO_MISSING | PO_CHANNELS | PO_MAXSTEP,
+        PO_V };
+    static const char *const fname[3] = { "CSV", "ERD", "OpenCRG" };
+    static const char *const hint[3] = { "", "", " (OpenCRG heights are metres with NaN for missing values)" };
+    for (int i = 0; optnames[i].name; i++) {
+        unsigned b = optnames[i].bit;
+        if (!(o->given & b) || (allowed[fmt] & b)) continue;
+        const char *for_ = b == PO_CHANNELS ? "ERD files (CSV: columns =)" : b == PO_COLUMNS ? "CSV files (ERD: channels =)"
+                         : b == PO_V ? "OpenCRG files" : b == PO_UNITS || b == PO_XUNITS || b == PO_MISSING || b == PO_MAXSTEP
+                         ? "CSV and ERD files" : "CSV files";
+        snprintf(err, errlen, "%s: option '%s' is for %s; this is an %s file%s", path, optnames[i].name, for_,
+                 fname[fmt], hint[fmt]);
+        return -1;
     }
-    for (int j = 0; j < k; j++) c->v[j][c->n] = val[j];
-    c->n++;
+    if ((o->given & PO_DX) && (o->given & PO_REVERSE) && o->reverse) {
+        snprintf(err, errlen, "%s: option 'reverse' needs an x column (with dx = the rows are in order)", path);
+        return -1;
+    }
     return 0;
 }
 
-static void cols_free(Cols *c) { for (int j = 0; j < 3; j++) free(c->v[j]); }
-
-/* split a data line into numbers: separators are ',', ';', tabs and spaces;
- * returns the count, -1 for a non-number (cell index in *bad, text in tok),
- * -2 for an empty cell, -3 for too many cells */
-static int parse_cells(char *s, double *out, int max, int *bad, char *tok, size_t toklen)
+/* the format from the first bytes: ERD by its first line, OpenCRG by a
+ * first line (after '*' comments) that starts with '$', or the name */
+static int detect(const char *path, const char *head, size_t n)
 {
-    int k = 0;
-    for (;;) {
-        while (*s == ' ' || *s == '\t' || *s == '\r') s++;
-        if (!*s) return k;
-        if (*s == ',' || *s == ';') { *bad = k + 1; return -2; }
-        char *start = s;
-        while (*s && *s != ',' && *s != ';' && *s != ' ' && *s != '\t' && *s != '\r') s++;
-        char save = *s;
-        *s = 0;
-        if (k >= max) { *bad = k + 1; return -3; }
-        char *end;
-        errno = 0;
-        double v = profile_strtod(start, &end);
-        if (end == start || *end || !isfinite(v)) {
-            *bad = k + 1;
-            snprintf(tok, toklen, "%s", start);
-            *s = save;
-            return -1;
-        }
-        out[k++] = v;
-        *s = save;
-        while (*s == ' ' || *s == '\t' || *s == '\r') s++;
-        if (*s == ',' || *s == ';') {
-            s++;
-            char *t = s;
-            while (*t == ' ' || *t == '\t' || *t == '\r') t++;
-            if (!*t || *t == ',' || *t == ';') { *bad = k + 1; return -2; }
-        }
+    const char *h = head, *e = head + n;
+    if (n >= 3 && (unsigned char)h[0] == 0xEF && (unsigned char)h[1] == 0xBB && (unsigned char)h[2] == 0xBF) h += 3;
+    if (e - h >= 9 && strncmp(h, "ERDFILEV2", 9) == 0) return FMT_ERD;
+    size_t L = strlen(path);
+    if (L >= 4 && strcasecmp(path + L - 4, ".crg") == 0) return FMT_CRG;
+    while (h < e && *h == '*') {                       /* comment lines */
+        const char *nl = memchr(h, '\n', (size_t)(e - h));
+        if (!nl) return FMT_CSV;
+        h = nl + 1;
     }
-}
-
-static int is_number(const char *t)
-{
-    char *end;
-    (void)strtod(t, &end);
-    return end != t && !*end;
-}
-
-/* strip BOM (first line), CR/LF, and a # comment; returns the trimmed line */
-static char *clean_line(char *s, long lineno)
-{
-    if (lineno == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF) s += 3;
-    char *h = strchr(s, '#');
-    if (h) *h = 0;
-    size_t L = strlen(s);
-    while (L > 0 && (s[L - 1] == '\n' || s[L - 1] == '\r' || s[L - 1] == ' ' || s[L - 1] == '\t')) s[--L] = 0;
-    while (*s == ' ' || *s == '\t') s++;
-    return s;
-}
-
-/* Line reader: one growing buffer, refilled with fread, lines found with
- * memchr.  A line is capped at PROFILE_LINE_MAX bytes, so a huge file with
- * no line break (a sparse file of NULs, 500 MB of digits) is an error after
- * 1 MiB instead of an allocation of the whole file. */
-#define PROFILE_LINE_MAX (1u << 20)
-
-typedef struct {
-    FILE *f;
-    const char *path;
-    char *buf;
-    size_t size, beg, end;   /* unread bytes are buf[beg..end) */
-    long lineno;
-    int eof;
-} LineReader;
-
-static void lr_init(LineReader *lr, FILE *f, const char *path)
-{
-    lr->f = f;
-    lr->path = path;
-    lr->buf = NULL;
-    lr->size = lr->beg = lr->end = 0;
-    lr->lineno = 0;
-    lr->eof = 0;
-}
-
-/* The next line, NUL-terminated, its '\n' (if any) replaced by the NUL, in
- * *line; 1 for a line, 0 at the end of the file, -1 with err filled (line
- * too long, NUL byte, read error, out of memory, interrupted). */
-static int lr_next(LineReader *lr, char **line, char *err, size_t errlen)
-{
-    size_t scanned = 0;   /* bytes after beg known to hold no '\n' */
-    for (;;) {
-        char *p = lr->buf ? lr->buf + lr->beg : NULL;
-        size_t n = lr->end - lr->beg;
-        char *nl = n > scanned ? memchr(p + scanned, '\n', n - scanned) : NULL;
-        size_t len = nl ? (size_t)(nl - p) : n;
-        if (len > PROFILE_LINE_MAX) {
-            snprintf(err, errlen, "%s:%ld: line longer than %u bytes (not a profile?)", lr->path, lr->lineno + 1,
-                     PROFILE_LINE_MAX);
-            return -1;
-        }
-        if (nl || (lr->eof && n > 0)) {
-            lr->lineno++;
-            if ((lr->lineno & 0xffff) == 0 && vrsh_interrupted()) { snprintf(err, errlen, "interrupted"); return -1; }
-            if (memchr(p, 0, len)) {
-                snprintf(err, errlen, "%s:%ld: NUL byte (not a text file?)", lr->path, lr->lineno);
-                return -1;
-            }
-            p[len] = 0;     /* at EOF the buffer has room: see below */
-            lr->beg += nl ? len + 1 : len;
-            *line = p;
-            return 1;
-        }
-        if (lr->eof) return 0;
-        scanned = n;
-        /* keep the partial line, make room for at least 64 KiB more */
-        if (lr->beg > 0) {
-            memmove(lr->buf, p, n);
-            lr->beg = 0;
-            lr->end = n;
-        }
-        if (lr->size - lr->end < 65536 + 1) {
-            size_t want = lr->size ? 2 * lr->size : 65536 + 1;
-            if (want < lr->end + 65536 + 1) want = lr->end + 65536 + 1;
-            char *b = realloc(lr->buf, want);
-            if (!b) { snprintf(err, errlen, "%s:%ld: out of memory", lr->path, lr->lineno + 1); return -1; }
-            lr->buf = b;
-            lr->size = want;
-        }
-        /* one byte always stays free for the terminating NUL of a last line
-         * without '\n' */
-        size_t got = fread(lr->buf + lr->end, 1, lr->size - lr->end - 1, lr->f);
-        lr->end += got;
-        if (got == 0) {
-            if (ferror(lr->f)) {
-                snprintf(err, errlen, "%s:%ld: read error: %s", lr->path, lr->lineno + 1, strerror(errno));
-                return -1;
-            }
-            lr->eof = 1;
-        }
-    }
-}
-
-static Road *finish(const char *path, long lineno, Cols *c, int ncol, double xs, double hs, char *err, size_t errlen)
-{
-    if (c->n < 2) {
-        snprintf(err, errlen, "%s:%ld: %s", path, lineno < 1 ? 1 : lineno,
-                 c->n ? "only one sample (a road needs at least 2)" : "no data (empty file)");
-        cols_free(c);
-        return NULL;
-    }
-    for (size_t i = 0; i < c->n; i++) {
-        c->v[0][i] *= xs;
-        for (int j = 1; j < ncol; j++) c->v[j][i] *= hs;
-    }
-    size_t bad;
-    double *r = ncol == 3 ? c->v[2] : c->v[1];
-    Road *road = road_from_xy_adopt(c->n, c->v[0], c->v[1], r, &bad, err, errlen);
-    if (!road) {
-        char m[200];
-        snprintf(m, sizeof m, "%s", err);
-        snprintf(err, errlen, "%s: %s", path, m);
-    }
-    return road;
-}
-
-static Road *load_csv(FILE *f, const char *path, const ProfileOpts *o, char *err, size_t errlen)
-{
-    char *line, tok[64];
-    LineReader lr;
-    lr_init(&lr, f, path);
-    long lineno = 0;
-    int ncol = 0, seen = 0, rc;
-    Cols c = { { NULL, NULL, NULL }, 0, 0 };
-    double prevx = 0.0;
-    while ((rc = lr_next(&lr, &line, err, errlen)) == 1) {
-        lineno = lr.lineno;
-        char *s = clean_line(line, lineno);
-        if (!*s) continue;
-        double v[3];
-        int bad = 0;
-        int k = parse_cells(s, v, 3, &bad, tok, sizeof tok);
-        if (k == -1 && !seen && bad == 1 && !is_number(tok)) {
-            seen = 1;          /* a header line: column names, positional */
-            continue;
-        }
-        seen = 1;
-        if (k == -1) {
-            snprintf(err, errlen, "%s:%ld: column %d is not a finite number ('%s')", path, lineno, bad, tok);
-            goto fail;
-        }
-        if (k == -2) { snprintf(err, errlen, "%s:%ld: empty cell in column %d", path, lineno, bad); goto fail; }
-        if (k == -3 || k == 1) {
-            snprintf(err, errlen, "%s:%ld: expected 2 columns (x,h) or 3 (x,left,right), got %s", path, lineno,
-                     k == 1 ? "1" : "more than 3");
-            goto fail;
-        }
-        if (!ncol) ncol = k;
-        else if (k != ncol) {
-            snprintf(err, errlen, "%s:%ld: expected %d columns like the first data line, got %d", path, lineno, ncol, k);
-            goto fail;
-        }
-        if (c.n > 0 && !(v[0] > prevx)) {
-            snprintf(err, errlen, "%s:%ld: x is not increasing (%.9g after %.9g)", path, lineno, v[0], prevx);
-            goto fail;
-        }
-        prevx = v[0];
-        if (cols_push(&c, v, ncol) != 0) { snprintf(err, errlen, "%s:%ld: out of memory", path, lineno); goto fail; }
-    }
-    if (rc < 0) goto fail;
-    free(lr.buf);
-    return finish(path, lineno, &c, ncol, o->xscale > 0 ? o->xscale : 1.0, o->hscale > 0 ? o->hscale : 1.0, err, errlen);
-fail:
-    free(lr.buf);
-    cols_free(&c);
-    return NULL;
-}
-
-static Road *load_erd(FILE *f, const char *path, const ProfileOpts *o, char *err, size_t errlen)
-{
-    char *line, tok[64];
-    LineReader lr;
-    lr_init(&lr, f, path);
-    long lineno = 0;
-    Cols c = { { NULL, NULL, NULL }, 0, 0 };
-    double hs = 1.0, xs = 1.0, dx = 0.0;
-    long nch = 0, npts = 0;
-    int in_data = 0, rc;
-    double row[2];
-    int have = 0;
-    while ((rc = lr_next(&lr, &line, err, errlen)) == 1) {
-        lineno = lr.lineno;
-        if (lineno == 1) continue;   /* ERDFILEV2.00, checked by the caller */
-        char *s = clean_line(line, lineno);
-        if (lineno == 2) {
-            double v[16];
-            int bad = 0, k = parse_cells(s, v, 16, &bad, tok, sizeof tok);
-            if (k < 6) {
-                snprintf(err, errlen, "%s:2: ERD line 2 needs at least 6 numeric fields (channels, samples, ..., spacing)%s%s%s",
-                         path, k == -1 ? " ('" : "", k == -1 ? tok : "", k == -1 ? "' is not a number)" : "");
-                goto fail;
-            }
-            dx = v[5];
-            /* range-check before converting: (long)1e300 is undefined */
-            if (v[0] != 1.0 && v[0] != 2.0) {
-                snprintf(err, errlen, "%s:2: %g channels; vrsh reads 1 (both tracks) or 2 (left, right)", path, v[0]);
-                goto fail;
-            }
-            nch = (long)v[0];
-            if (!(v[1] >= 2.0 && v[1] <= 1e15) || v[1] != floor(v[1])) {
-                snprintf(err, errlen, "%s:2: sample count must be an integer >= 2 (got %g)", path, v[1]);
-                goto fail;
-            }
-            npts = (long)v[1];
-            if (!(dx > 0.0)) { snprintf(err, errlen, "%s:2: sample spacing (field 6) must be > 0 (got %g)", path, dx); goto fail; }
-            continue;
-        }
-        if (!*s) continue;
-        if (!in_data) {
-            char kw[32];
-            size_t L = 0;
-            while (s[L] && !isspace((unsigned char)s[L]) && L + 1 < sizeof kw) { kw[L] = (char)toupper((unsigned char)s[L]); L++; }
-            kw[L] = 0;
-            const char *rest = s + L;
-            while (*rest == ' ' || *rest == '\t') rest++;
-            if (strcmp(kw, "END") == 0) { in_data = 1; continue; }
-            if (strcmp(kw, "UNITSNAM") == 0 || strcmp(kw, "XUNITS") == 0) {
-                char u[32];
-                size_t j = 0;
-                while (rest[j] && !isspace((unsigned char)rest[j]) && rest[j] != ',' && j + 1 < sizeof u) { u[j] = (char)tolower((unsigned char)rest[j]); j++; }
-                u[j] = 0;
-                double m = profile_unit(u);
-                if (!m) {
-                    snprintf(err, errlen, "%s:%ld: unknown unit '%s' in %s (vrsh knows m, cm, mm, um, in, ft)", path, lineno, u, kw);
-                    goto fail;
-                }
-                if (kw[0] == 'U') hs = m; else xs = m;
-            }
-            continue;   /* TITLE, SHORTNAM, ... : not needed */
-        }
-        /* data: any number of values per line, nch per sample */
-        for (char *p = s; *p;) {
-            while (*p == ' ' || *p == '\t' || *p == ',' || *p == ';' || *p == '\r') p++;
-            if (!*p) break;
-            char *end;
-            double v = profile_strtod(p, &end);
-            if (end == p || !isfinite(v) || (*end && !strchr(" \t,;\r", *end))) {
-                size_t j = 0;
-                while (p[j] && !strchr(" \t,;\r", p[j]) && j + 1 < sizeof tok) { tok[j] = p[j]; j++; }
-                tok[j] = 0;
-                snprintf(err, errlen, "%s:%ld: '%s' is not a finite number", path, lineno, tok);
-                goto fail;
-            }
-            p = end;
-            row[have++] = v;
-            if (have == nch) {
-                if ((long)c.n >= npts) {
-                    snprintf(err, errlen, "%s:%ld: more samples than the %ld of line 2", path, lineno, npts);
-                    goto fail;
-                }
-                double val[2] = { row[0], nch == 2 ? row[1] : row[0] };
-                if (cols_push(&c, val, 2) != 0) { snprintf(err, errlen, "%s:%ld: out of memory", path, lineno); goto fail; }
-                have = 0;
-            }
-        }
-    }
-    if (rc < 0) goto fail;
-    if (lineno < 2) { snprintf(err, errlen, "%s:1: ERD file ends after its first line", path); goto fail; }
-    if (!in_data) { snprintf(err, errlen, "%s:%ld: ERD header has no END line", path, lineno); goto fail; }
-    if ((long)c.n != npts || have) {
-        snprintf(err, errlen, "%s:%ld: ERD line 2 announces %ld samples of %ld channels, the file has %zu%s",
-                 path, lineno, npts, nch, c.n, have ? " and a partial sample" : "");
-        goto fail;
-    }
-    free(lr.buf);
-    if (o->xscale > 0) xs = o->xscale;
-    if (o->hscale > 0) hs = o->hscale;
-    for (size_t i = 0; i < c.n; i++) { c.v[0][i] *= hs; c.v[1][i] *= hs; }
-    Road *road = road_adopt(c.n, dx * xs, c.v[0], c.v[1], err, errlen);
-    if (!road) {
-        char m[200];
-        snprintf(m, sizeof m, "%s", err);
-        snprintf(err, errlen, "%s: %s", path, m);
-    }
-    return road;
-fail:
-    free(lr.buf);
-    cols_free(&c);
-    return NULL;
+    return h < e && *h == '$' ? FMT_CRG : FMT_CSV;
 }
 
 Road *profile_load(const char *path, const ProfileOpts *o, char *err, size_t errlen)
@@ -429,17 +143,18 @@ Road *profile_load(const char *path, const ProfileOpts *o, char *err, size_t err
         fclose(f);
         return NULL;
     }
-    char head[16] = { 0 };
-    size_t got = fread(head, 1, 15, f);
-    const char *h = head;
-    if (got >= 3 && (unsigned char)h[0] == 0xEF && (unsigned char)h[1] == 0xBB && (unsigned char)h[2] == 0xBF) h += 3;
-    Road *r;
-    if (strncmp(h, "ERDFILEV2", 9) == 0) {
+    char head[4096];
+    size_t got = fread(head, 1, sizeof head, f);
+    int fmt = detect(path, head, got);
+    Road *r = NULL;
+    if (check_options(path, fmt, o, err, errlen) == 0) {
         rewind(f);
-        r = load_erd(f, path, o, err, errlen);
-    } else {
-        rewind(f);
-        r = load_csv(f, path, o, err, errlen);
+        LineReader lr;
+        lr_init(&lr, f, path);
+        if (fmt == FMT_ERD) r = profile_read_erd(&lr, o, err, errlen);
+        else if (fmt == FMT_CRG) r = crg_read(&lr, (o->given & PO_V) != 0, o->v, err, errlen);
+        else r = profile_read_csv(&lr, o, err, errlen);
+        lr_free(&lr);
     }
     fclose(f);
     if (r) {
@@ -461,9 +176,10 @@ int profile_save(const Road *r, const char *path, int format, char *err, size_t 
     mode_t um = umask(0);
     umask(um);
     (void)fchmod(fd, 0666 & ~um);          /* mkstemp makes 0600 */
-    FILE *f = fdopen(fd, "w");
+    FILE *f = fdopen(fd, "wb");
     if (!f) { snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno)); close(fd); remove(tmp); free(tmp); return -1; }
     int bad = 0;
+    errno = 0;
     if (format == PROFILE_ERD) {
         char title[sizeof r->origin];
         snprintf(title, sizeof title, "%s", r->origin[0] ? r->origin : "vrsh");
@@ -474,13 +190,16 @@ int profile_save(const Road *r, const char *path, int format, char *err, size_t 
                           "UNITSNAM m m\nXNAME distance\nXUNITS m\nEND\n", title) < 0;
         for (size_t i = 0; i < r->n && !bad; i++)
             bad |= fprintf(f, "%.17g %.17g\n", r->h[0][i], r->h[1][i]) < 0;
-    } else {
-        bad |= fprintf(f, "x,left,right\n") < 0;
+    } else if (format == PROFILE_CSV) {
+        bad |= fprintf(f, "x_m,left_m,right_m\n") < 0;
         for (size_t i = 0; i < r->n && !bad; i++)
             bad |= fprintf(f, "%.17g,%.17g,%.17g\n", (double)i * r->dx, r->h[0][i], r->h[1][i]) < 0;
+    } else {
+        static const int kind[4] = { CRG_KRBI, CRG_KDBI, CRG_LRFI, CRG_LDFI };
+        bad |= crg_write(f, r, kind[format - PROFILE_CRG_KRBI]) != 0;
     }
-    if (fflush(f) != 0) bad = 1;
-    int e = errno;
+    int e = errno ? errno : EIO;
+    if (fflush(f) != 0) { bad = 1; e = errno; }
     if (fclose(f) != 0) { bad = 1; e = errno; }
     if (!bad && rename(tmp, path) != 0) { bad = 1; e = errno; }
     if (bad) {

@@ -81,6 +81,7 @@ Road *road_adopt(size_t n, double dx, double *left, double *right, char *err, si
     if (!r) { snprintf(err, errlen, "out of memory"); goto fail; }
     r->n = n; r->dx = dx; r->inv_dx = 1.0 / dx; r->Gd0 = NAN; r->w = NAN;
     r->iri[0] = r->iri[1] = NAN;
+    r->v[0] = r->v[1] = NAN;
     r->h[0] = left; r->h[1] = right;
     for (int s = 0; s < 2; s++) {
         double h0 = r->h[s][0];
@@ -217,6 +218,7 @@ static void copy_meta(Road *dst, const Road *src)
     memcpy(dst->cls, src->cls, sizeof dst->cls);
     dst->Gd0 = src->Gd0; dst->w = src->w;
     memcpy(dst->origin, src->origin, sizeof dst->origin);
+    dst->v[0] = src->v[0]; dst->v[1] = src->v[1];
 }
 
 Road *road_slice(const Road *r, size_t i0, size_t i1, char *err, size_t errlen)
@@ -258,6 +260,8 @@ Road *road_add(const Road *a, const Road *b, char *err, size_t errlen)
         const Road *src = a->cls[0] ? a : b;   /* keep the random road's class */
         copy_meta(r, src);
         if (a->cls[0] && b->cls[0]) { r->cls[0] = 0; r->Gd0 = r->w = NAN; }
+        for (int s = 0; s < 2; s++)     /* tracks of one lateral position only */
+            r->v[s] = a->v[s] == b->v[s] ? a->v[s] : isnan(a->v[s]) ? b->v[s] : isnan(b->v[s]) ? a->v[s] : NAN;
         snprintf(r->origin, sizeof r->origin, "sum");
     }
     return r;

@@ -22,6 +22,8 @@ typedef struct Road {
     double Gd0, w;   /* PSD level at n0 = 0.1 cycle/m (m^3) and waviness */
     char origin[96]; /* how it was made, for tostring: "iso8608 seed=1", "profile.csv" */
     double iri[2];   /* IRI cache (m/km), NaN until road_analysis computes it */
+    double v[2];     /* lateral positions of the tracks in the CRG file read (m), NaN otherwise */
+    size_t missing;  /* samples read as missing values and bridged (or dropped at the ends) */
 } Road;
 
 /* A new road from samples (copied); right may be NULL (same as left).  Each

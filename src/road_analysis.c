@@ -1,6 +1,7 @@
 /* road_analysis.c — Welch spectra, ISO 8608 classification, IRI (ASTM E1926)
  * and height statistics of a sampled two-track road. */
 #include "road_analysis.h"
+#include "interrupt.h"
 #include "iso8608.h"
 #include <math.h>
 #include <stdio.h>
@@ -44,6 +45,7 @@ size_t road_welch(const Road *r, const WelchSpec *ws, double **pn, double **pGl,
     }
     double scale = 2.0 * r->dx / (s2 * (double)nseg);
     for (size_t sgi = 0; sgi < nseg; sgi++) {
+        if ((sgi & 63) == 63 && vrsh_interrupted()) { snprintf(err, errlen, "interrupted"); m = 0; goto done; }
         const double *hl = r->h[0] + sgi * step, *hr = r->h[1] + sgi * step;
         double ml = 0.0, mr = 0.0;
         for (size_t j = 0; j < L; j++) { ml += hl[j]; mr += hr[j]; }
@@ -156,9 +158,11 @@ done:
 #define GC_MU 0.15
 #define GC_V (80.0 / 3.6)
 
-int road_iri(Road *r, double iri[2], char *err, size_t errlen)
+/* The Golden Car advanced over one sample interval: z' = S z + p slope */
+typedef struct GoldenCar { double s[4][4], p[4]; size_t base, i11; } GoldenCar;
+
+static int golden_car(const Road *r, GoldenCar *g, char *err, size_t errlen)
 {
-    if (!isnan(r->iri[0])) { iri[0] = r->iri[0]; iri[1] = r->iri[1]; return 0; }
     double dx = r->dx;
     size_t base = dx < 0.25 ? (size_t)floor(0.25 / dx + 0.5) : 1;
     if (base < 1) base = 1;
@@ -167,6 +171,8 @@ int road_iri(Road *r, double iri[2], char *err, size_t errlen)
         snprintf(err, errlen, "IRI needs at least 11 m plus the 250 mm base (road is %g m)", road_length(r));
         return -1;
     }
+    g->base = base;
+    g->i11 = i11;
     double dt = dx / GC_V;
     gsl_matrix *A = gsl_matrix_calloc(4, 4), *S = gsl_matrix_alloc(4, 4), *LU = gsl_matrix_alloc(4, 4);
     gsl_permutation *perm = gsl_permutation_alloc(4);
@@ -189,26 +195,10 @@ int road_iri(Road *r, double iri[2], char *err, size_t errlen)
     if (gsl_linalg_LU_decomp(LU, perm, &sg) != GSL_SUCCESS || gsl_linalg_LU_solve(LU, perm, rhs, pr) != GSL_SUCCESS) {
         snprintf(err, errlen, "singular Golden Car matrix"); goto done;
     }
-    double s[4][4], p[4];
     for (int i = 0; i < 4; i++) {
-        p[i] = gsl_vector_get(pr, i);
-        for (int j = 0; j < 4; j++) s[i][j] = gsl_matrix_get(S, i, j);
+        g->p[i] = gsl_vector_get(pr, i);
+        for (int j = 0; j < 4; j++) g->s[i][j] = gsl_matrix_get(S, i, j);
     }
-    for (int t = 0; t < 2; t++) {
-        const double *y = r->h[t];
-        double z[4] = { (y[i11] - y[0]) / 11.0, 0.0, (y[i11] - y[0]) / 11.0, 0.0 }, sum = 0.0;
-        size_t cnt = r->n - base;   /* slope intervals: (y[i+base] - y[i]) / (base dx) */
-        double inv = 1.0 / ((double)base * dx);
-        for (size_t i = 0; i < cnt; i++) {
-            double sp = (y[i + base] - y[i]) * inv, zn[4];
-            for (int a = 0; a < 4; a++)
-                zn[a] = s[a][0] * z[0] + s[a][1] * z[1] + s[a][2] * z[2] + s[a][3] * z[3] + p[a] * sp;
-            memcpy(z, zn, sizeof z);
-            sum += fabs(z[2] - z[0]);
-        }
-        iri[t] = 1000.0 * sum / (double)cnt;
-    }
-    r->iri[0] = iri[0]; r->iri[1] = iri[1];   /* cached in the road */
     rc = 0;
 done:
     if (A) gsl_matrix_free(A);
@@ -218,6 +208,109 @@ done:
     if (rhs) gsl_vector_free(rhs);
     if (pr) gsl_vector_free(pr);
     return rc;
+}
+
+/* the profile the car runs on: a track, or (t == 2) the mean of both */
+static inline double prof(const Road *r, int t, size_t i)
+{
+    return t < 2 ? r->h[t][i] : 0.5 * (r->h[0][i] + r->h[1][i]);
+}
+
+/* One continuous run of the car over profile t.  Slope sample i, (y[i +
+ * base] - y[i]) / (base dx), stands for the middle of its window, x =
+ * (i + base/2) dx; its rectified slope |zs' - zu'| is added to the segment
+ * holding that point (segments of length seg from 0, the last taking
+ * everything past its start; seg = 0: one segment). */
+static void run_car(const Road *r, const GoldenCar *g, int t, double seg, size_t nseg, double *sum, size_t *cnt)
+{
+    size_t base = g->base, i11 = g->i11, n = r->n - base;
+    double z0 = (prof(r, t, i11) - prof(r, t, 0)) / 11.0;
+    double z[4] = { z0, 0.0, z0, 0.0 }, inv = 1.0 / ((double)base * r->dx);
+    double half = 0.5 * (double)base, kseg = seg > 0 ? r->dx / seg : 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double sp = (prof(r, t, i + base) - prof(r, t, i)) * inv, zn[4];
+        for (int a = 0; a < 4; a++)
+            zn[a] = g->s[a][0] * z[0] + g->s[a][1] * z[1] + g->s[a][2] * z[2] + g->s[a][3] * z[3] + g->p[a] * sp;
+        memcpy(z, zn, sizeof z);
+        size_t k = kseg > 0 ? (size_t)(((double)i + half) * kseg) : 0;
+        if (k >= nseg) k = nseg - 1;
+        sum[k] += fabs(z[2] - z[0]);
+        cnt[k]++;
+    }
+}
+
+int road_iri(Road *r, double iri[2], char *err, size_t errlen)
+{
+    if (!isnan(r->iri[0])) { iri[0] = r->iri[0]; iri[1] = r->iri[1]; return 0; }
+    GoldenCar g;
+    if (golden_car(r, &g, err, errlen) != 0) return -1;
+    for (int t = 0; t < 2; t++) {
+        double sum = 0.0;
+        size_t cnt = 0;
+        run_car(r, &g, t, 0.0, 1, &sum, &cnt);
+        iri[t] = 1000.0 * sum / (double)cnt;
+    }
+    r->iri[0] = iri[0]; r->iri[1] = iri[1];   /* cached in the road */
+    return 0;
+}
+
+int road_hri(const Road *r, double *hri, char *err, size_t errlen)
+{
+    GoldenCar g;
+    if (golden_car(r, &g, err, errlen) != 0) return -1;
+    double sum = 0.0;
+    size_t cnt = 0;
+    run_car(r, &g, 2, 0.0, 1, &sum, &cnt);
+    *hri = 1000.0 * sum / (double)cnt;
+    return 0;
+}
+
+size_t road_iri_nseg(const Road *r, double seg)
+{
+    double nn = ceil(road_length(r) / seg * (1 - 1e-12));
+    if (!(nn >= 1)) nn = 1;
+    return nn > IRI_MAXSEG ? (size_t)IRI_MAXSEG + 1 : (size_t)nn;
+}
+
+int road_iri_segments(const Road *r, double seg, IriSegment *sg, size_t cap, size_t *nseg, char *err, size_t errlen)
+{
+    GoldenCar g;
+    *nseg = 0;
+    if (golden_car(r, &g, err, errlen) != 0) return -1;
+    double len = road_length(r), b = (double)g.base * r->dx, least = r->dx > b ? r->dx : b;
+    if (!(seg >= least * (1 - 1e-12)) || !isfinite(seg)) {
+        snprintf(err, errlen, "the segment must be at least %g m (the larger of dx and the slope base; got %g)", least, seg);
+        return -1;
+    }
+    size_t n = road_iri_nseg(r, seg);
+    if (n > IRI_MAXSEG) {
+        snprintf(err, errlen, "more than %d segments of %g m", IRI_MAXSEG, seg);
+        return -1;
+    }
+    if (n > cap) { snprintf(err, errlen, "%zu segments, room for %zu", n, cap); return -1; }
+    double *sum = calloc(n, sizeof *sum);
+    size_t *cnt = calloc(n, sizeof *cnt);
+    if (!sum || !cnt) { free(sum); free(cnt); snprintf(err, errlen, "out of memory"); return -1; }
+    for (int t = 0; t < 3; t++) {
+        memset(sum, 0, n * sizeof *sum);
+        memset(cnt, 0, n * sizeof *cnt);
+        run_car(r, &g, t, seg, n, sum, cnt);
+        for (size_t k = 0; k < n; k++) {
+            double v = cnt[k] ? 1000.0 * sum[k] / (double)cnt[k] : NAN;
+            if (t < 2) sg[k].iri[t] = v; else sg[k].hri = v;
+            sg[k].n = cnt[k];
+        }
+    }
+    free(sum);
+    free(cnt);
+    /* a last piece too short to hold a slope sample joins the one before */
+    while (n > 1 && sg[n - 1].n == 0) n--;
+    for (size_t k = 0; k < n; k++) {
+        sg[k].from = (double)k * seg;
+        sg[k].to = k + 1 < n ? (double)(k + 1) * seg : len;
+    }
+    *nseg = n;
+    return 0;
 }
 
 void road_stats(const Road *r, TrackStats st[2])

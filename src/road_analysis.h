@@ -51,6 +51,24 @@ int road_classify(const Road *r, double nmin, double nmax, RoadClass *out, char 
  * result is cached in r->iri (the road's heights do not change). */
 int road_iri(Road *r, double iri[2], char *err, size_t errlen);
 
+/* HRI, m/km: the same car on the mean of the two tracks */
+int road_hri(const Road *r, double *hri, char *err, size_t errlen);
+
+/* IRI by segment: one continuous run of the car over the whole profile for
+ * each track and for their mean (HRI); slope sample i (window [x_i, x_i +
+ * b], b the 250 mm base) belongs to the segment holding its middle x_i +
+ * b/2; segments of seg metres from x = 0, the last one ending at the road's
+ * end (a last piece without a slope sample is joined to the one before).
+ * n is the number of slope samples of the segment, so the whole-road IRI
+ * is sum(iri * n) / sum(n).  seg must be at least dx and b.  Fills up to
+ * cap segments of out (road_iri_nseg of them are enough) and sets *nseg;
+ * 0, or -1 with err. */
+#define IRI_MAXSEG 1000000
+typedef struct IriSegment { double from, to, iri[2], hri; size_t n; } IriSegment;
+int road_iri_segments(const Road *r, double seg, IriSegment *out, size_t cap, size_t *nseg, char *err, size_t errlen);
+/* how many segments of seg metres the road has (IRI_MAXSEG + 1 if more) */
+size_t road_iri_nseg(const Road *r, double seg);
+
 typedef struct TrackStats { double rms, mean, min, max; } TrackStats;
 /* rms is about the mean (the standard deviation of the samples) */
 void road_stats(const Road *r, TrackStats st[2]);

@@ -161,7 +161,7 @@ group("road", road_ok, {
   { "classify flat road", { "road:classify:", "no power in 0.011 .. 2.83 cycle/m" }, function() return road.flat{length = 1000}:classify() end },
   { "classify reversed band", { "road:classify:", "option 'band' must be {nmin, nmax}" }, function() return R:classify{band = {10, 1}} end },
   { "iri short road", { "road:iri:", "IRI needs at least 11 m", "(road is 5 m)" }, function() return road.flat{length = 5}:iri() end },
-  { "save bad format", { "road:save:", "option 'format' must be 'csv' or 'erd' (got 'xls')" }, function() return R:save(tmpname(".csv"), {format = "xls"}) end },
+  { "save bad format", { "road:save:", "option 'format' must be 'csv', 'erd' or 'crg' (got 'xls')" }, function() return R:save(tmpname(".csv"), {format = "xls"}) end },
   { "save misspelt option", { "road:save:", "unknown option 'fmat'", "did you mean 'format'?" }, function() return R:save(tmpname(".csv"), {fmat = "csv"}) end },
 })
 

@@ -30,7 +30,7 @@ static const char *write_file(const char *name, const char *text)
 
 static Road *load(const char *p, char *err, size_t len)
 {
-    ProfileOpts o = { 0, 0 };
+    ProfileOpts o = { 0 };
     return profile_load(p, &o, err, len);
 }
 
@@ -67,27 +67,27 @@ TEST(accepted_variants)
 {
     char err[300];
     /* BOM, CRLF, header, comments, blank lines, spaces; x,h form */
-    const char *p = write_file("v1.csv", "\xEF\xBB\xBFx,h\r\n# a comment\r\n\r\n0, 1.0\r\n 0.5 ,1.5 # trailing\r\n1.0,2.5\r\n");
+    const char *p = write_file("v1.csv", "\xEF\xBB\xBFx,h\r\n# a comment\r\n\r\n0, 1.0\r\n 0.5 ,1.25 # trailing\r\n1.0,1.5\r\n");
     Road *r = load(p, err, sizeof err);
     CHECK(r, "%s", err);
     if (r) {
         CHECK(r->n == 3 && r->dx == 0.5, "n %zu dx %g", r->n, r->dx);
-        CHECK(r->h[0][1] == 0.5 && r->h[1][2] == 1.5, "shifted to h(0) = 0: %g %g", r->h[0][1], r->h[1][2]);
+        CHECK(r->h[0][1] == 0.25 && r->h[1][2] == 0.5, "shifted to h(0) = 0: %g %g", r->h[0][1], r->h[1][2]);
         road_free(r);
     }
     /* millimetres */
     p = write_file("v2.csv", "0 0 0\n0.25 1 -2\n0.5 3 4\n");
-    ProfileOpts o = { 0.001, 0 };
+    ProfileOpts o = { 0 }; o.hscale = 0.001; o.given = PO_UNITS;
     r = profile_load(p, &o, err, sizeof err);
     CHECK(r && fabs(r->h[1][1] + 0.002) < 1e-18 && fabs(r->h[0][2] - 0.003) < 1e-18, "mm: %s", r ? "" : err);
     road_free(r);
     /* non-uniform x: median spacing, linear interpolation, starts at x = 0 */
-    p = write_file("v3.csv", "10,0,0\n10.1,1,1\n10.2,2,2\n10.35,3.5,3.5\n10.4,4,4\n10.5,5,5\n");
+    p = write_file("v3.csv", "10,0,0\n10.1,0.01,0.01\n10.2,0.02,0.02\n10.35,0.035,0.035\n10.4,0.04,0.04\n10.5,0.05,0.05\n");
     r = load(p, err, sizeof err);
     CHECK(r, "%s", err);
     if (r) {
         CHECK(fabs(r->dx - 0.1) < 1e-12 && r->n == 6, "dx %g n %zu", r->dx, r->n);
-        NEAR(r->h[0][3], 3.0, 1e-9, 0);        /* x = 10.3 between 10.2 (2) and 10.35 (3.5) */
+        NEAR(r->h[0][3], 0.03, 1e-9, 0);       /* x = 10.3 between 10.2 (0.02) and 10.35 (0.035) */
         road_free(r);
     }
     /* ERD, one channel in mm, several values per line */
@@ -105,7 +105,7 @@ TEST(malformed_inputs)
         { "e3.csv", "0,1,2\n0.1,1\n", "e3.csv:2: expected 3 columns like the first data line, got 2" },
         { "e4.csv", "0,1,2\n0.1,abc,2\n", "e4.csv:2: column 2 is not a finite number ('abc')" },
         { "e5.csv", "0,1,2\n0.1,nan,2\n", "e5.csv:2: column 2 is not a finite number ('nan')" },
-        { "e6.csv", "0,1,2\n0.1,1,2\n0.1,1,2\n", "e6.csv:3: x is not increasing (0.1 after 0.1)" },
+        { "e6.csv", "0,1,2\n0.1,1,2\n0.1,1,2\n", "e6.csv:3: x is not increasing (0.1 after 0.1): a duplicate station" },
         { "e7.csv", "0,1,2\n0.2,1,2\n0.1,1,2\n", "e7.csv:3: x is not increasing" },
         { "e8.csv", "0\n", "e8.csv:1: expected 2 columns (x,h) or 3 (x,left,right), got 1" },
         { "e9.csv", "0,1,2,3\n", "e9.csv:1: expected 2 columns (x,h) or 3 (x,left,right), got more than 3" },
@@ -123,8 +123,8 @@ TEST(malformed_inputs)
         { "e21.erd", "ERDFILEV2.00\n1, 2, 1, 1, 1, 0.1\nUNITSNAM furlong\nEND\n1 2\n", "e21.erd:3: unknown unit 'furlong' in UNITSNAM" },
         { "e22.erd", "ERDFILEV2.00\n", "e22.erd:1: ERD file ends after its first line" },
         { "e23.erd", "ERDFILEV2.00\n2, 2, 1, 1, 1, 0.25\nEND\n1 2\n3\n", "e23.erd:5: ERD line 2 announces 2 samples of 2 channels, the file has 1 and a partial sample" },
-        { "e24.csv", "0,0\n1,2e4\n", "e24.csv: sample 2: height out of range" },
-        { "e25.csv", "0,0\n1e-9,1\n2e-9,2\n", "e25.csv: sample spacing must be >= 1e-06 m" },
+        { "e24.csv", "0,0\n1e4,2e4\n", "e24.csv:2: height out of range: the height is 20000 m from the first sample (at most 10000 m)" },
+        { "e25.csv", "0,0\n1e-9,0\n2e-9,0\n", "e25.csv: sample spacing must be >= 1e-06 m" },
         { "e26.csv", "0,0\n1,0\n2,0\n1e7,0\n", "e26.csv: resampling 4 samples at the median spacing 1 m" },
     };
     char err[300];
@@ -206,11 +206,11 @@ TEST(line_length_cap)
      * more is "FILE:LINE: line longer than 1048576 bytes" */
     const size_t cap = 1048576;
     char err[300];
-    const char *p = write_long_line("cap_ok.csv", "0,0\n#", 'x', cap - 1, "\n1,2\n");
+    const char *p = write_long_line("cap_ok.csv", "0,0\n#", 'x', cap - 1, "\n1,0.25\n");
     Road *r = load(p, err, sizeof err);
-    CHECK(r && r->n == 2 && r->h[0][1] == 2.0, "a comment line of exactly 1 MiB: %s", r ? "" : err);
+    CHECK(r && r->n == 2 && r->h[0][1] == 0.25, "a comment line of exactly 1 MiB: %s", r ? "" : err);
     road_free(r);
-    p = write_long_line("cap_ok_last.csv", "0,0\n1,2\n#", 'x', cap - 1, "");
+    p = write_long_line("cap_ok_last.csv", "0,0\n1,0.25\n#", 'x', cap - 1, "");
     r = load(p, err, sizeof err);
     CHECK(r && r->n == 2, "a last line of exactly 1 MiB without newline: %s", r ? "" : err);
     road_free(r);

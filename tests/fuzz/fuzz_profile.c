@@ -123,7 +123,7 @@ static int round_trip(const Road *r, int format)
     char err[512];
     if (profile_save(r, out_path, format, err, sizeof err) != 0)
         return bad("saving an accepted road failed: %s", err);
-    ProfileOpts o = { 0.0, 0.0 };
+    ProfileOpts o = { 0 };
     Road *q = profile_load(out_path, &o, err, sizeof err);
     if (!q) return bad("reloading the saved %s failed: %s", format == PROFILE_ERD ? "ERD" : "CSV", err);
     int ok = 1;
@@ -146,7 +146,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (write_file(in_path, data, size) != 0) { perror("fuzz_profile: write"); exit(2); }
     char err[512];
     memset(err, 'X', sizeof err);              /* an unterminated message shows */
-    ProfileOpts o = { 0.0, 0.0 };
+    ProfileOpts o = { 0 };
     Road *r = profile_load(in_path, &o, err, sizeof err);
     if (!r) { check_message(in_path, err, sizeof err); return 0; }
     if (check_road(r, size) && r->n <= 200000) {
