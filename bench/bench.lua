@@ -329,6 +329,21 @@ if want(7) then
 end
 
 ---------------------------------------------------------------------------
+-- 8. a fleet: 1000 passes of the paper's truck over 1 km of level C
+---------------------------------------------------------------------------
+if want(8) then
+  say("8. fleet ...")
+  local r = road.iso8608 { class = "C", length = 1000, seed = 1 }
+  local w, c, f = timeit(1, function()
+    return fleet.run { road = r, vehicles = { truck.new() }, passes = 1000, speed = { mean = 72, sd = 5 }, progress = false }
+  end)
+  local simulated = 0
+  for _, p in ipairs(f.passes) do simulated = simulated + 1000 / (p.speed / 3.6) end
+  row("8 fleet", fmt("1000 passes of the paper's truck over 1 km, %d cores (s)", NCORES),
+    fmt("%.1f (cpu: %.1f; %.0fx real time in all)", w, c, simulated / w))
+end
+
+---------------------------------------------------------------------------
 -- the table
 ---------------------------------------------------------------------------
 local head = {

@@ -434,7 +434,7 @@ end
 -- W(x) along the road with its 95th percentiles, or the repeatability matrix
 -- as a heat map (lua/fleet.lua draws them; the heat map through run here)
 function M.fleet(o)
-  return require("vrsh.fleet").plot(o, function(body, file, size, title)
+  return require("vrsh.fleet_result").plot(o, function(body, file, size, title)
     local kind = output_kind("plot.fleet", file)
     local sz = check_size("plot.fleet", size, kind)
     local r = run("plot.fleet", "set title " .. gpq(title) .. "\n" .. body, kind, file, sz)

@@ -4,7 +4,7 @@
  * fourth-power weighted forces along the road, the damage concentration and
  * the passes' spatial repeatability (vrsh-model(7), FLEETS).  Passes run in
  * chunks, so memory stays the grid's, whatever the number of passes.
- * lua/fleet.lua gives the result its methods and its printing. */
+ * lua/fleet_result.lua gives the result its methods and its printing. */
 #include "vrsh.h"
 #include "batch.h"
 #include "fleet.h"
@@ -434,7 +434,7 @@ static int fleet_l_run(lua_State *L)
     lua_pushvalue(L, road_idx); lua_setfield(L, res, "road");
     /* lua/fleet.lua: methods and printing */
     lua_getglobal(L, "require");
-    lua_pushliteral(L, "vrsh.fleet");
+    lua_pushliteral(L, "vrsh.fleet_result");
     lua_call(L, 1, 1);
     lua_getfield(L, -1, "wrap");
     lua_pushvalue(L, res);

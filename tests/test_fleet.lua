@@ -120,3 +120,15 @@ test("fleet.run: errors, csv written whole, plots", function()
   check(plot.fleet { f, what = "repeatability", file = png } == png, "plot.fleet repeatability")
   os.remove(png)
 end)
+
+test("scenarios/fleet.lua --quick: three fleets, their concentration and repeatability", function()
+  local d = os.tmpname(); os.remove(d)
+  local p = io.popen((os.getenv("VRSH") or "./vrsh") .. ' -q scenarios/fleet.lua "' .. d .. '" --quick 2>&1')
+  local out = p:read("a"); p:close()
+  local p95, rep = out:match("the worst 5 %% of the road takes ([%d.]+)x the mean fourth%-power load %(repeatability ([%d.]+)%)")
+  check(p95 and tonumber(p95) > 1 and tonumber(rep) > 0.5, "conclusion: %s", out:sub(-300))
+  for _, n in ipairs { "fleet.csv", "fleet_W_paper.png", "fleet_repeatability_mixed.png", "fleet_air_bins.csv" } do
+    local g = io.open(d .. "/" .. n); check(g, "%s missing", n); if g then g:close() end
+  end
+  os.execute('rm -rf "' .. d .. '"')
+end)

@@ -19,7 +19,7 @@ end
 
 test("every global library function has a manual entry", function()
   local missing = {}
-  for _, lib in ipairs { "truck", "road", "report", "plot", "sweep", "spectral", "vrsh" } do
+  for _, lib in ipairs { "truck", "road", "report", "plot", "sweep", "spectral", "fleet", "vrsh" } do
     local t = lib == "vrsh" and vrsh or require_lazy(lib)
     for k, v in pairs(t) do
       if type(v) == "function" and not entries[lib .. "." .. k] then missing[#missing + 1] = lib .. "." .. k end

@@ -1,4 +1,4 @@
--- fleet.lua — the Lua side of fleet.run (src/l_fleet.c computes): the
+-- fleet_result.lua — the Lua side of fleet.run (src/l_fleet.c computes): the
 -- result's methods (fleet:csv) and printing, and plot.fleet.
 local M = {}
 local fmt = string.format

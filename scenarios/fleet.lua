@@ -1,0 +1,94 @@
+-- fleet.lua — where on the road the damage lands (fleet.run, vrsh-model(7),
+-- FLEETS): 200 passes of the paper's truck at 72 +- 5 km/h over 1 km of ISO
+-- level C; a mixed fleet of the library's vehicles at 60-90 km/h; and the
+-- paper's truck made air-suspended (friction removed, as in
+-- scenarios/roadfriendly.lua).  For each: the fleet's nu, the damage
+-- concentration (p95 and max of the weighted aggregate force W against its
+-- mean) and the spatial repeatability of the passes.
+-- usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--workers=N]
+-- writes DIR/fleet.txt/.csv/.json, fleet_W_<case>.png/.svg,
+-- fleet_repeatability_<case>.png and fleet_<case>_bins.csv; DIR defaults to results/fleet
+local paper = require "vrsh.paper"
+local report = require "vrsh.report"
+local plot = require "vrsh.plot"
+local fmt = string.format
+
+local usage = [[
+usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--workers=N]
+  DIR         output directory (default results/fleet)
+  --quick     a short form (20 passes, 200 m) for tests
+  --passes=N  passes per fleet (default 200)
+  --length=M  road length in m (default 1000)
+  --workers=N worker threads (default: every core)]]
+
+local function options(argv)
+  local dir, isquick, passes, length, workers
+  for i = 1, #(argv or {}) do
+    local a = argv[i]
+    if a == "--quick" then isquick = true
+    elseif a:match("^%-%-passes=") then passes = paper.number_option("fleet", a, true, 2)
+    elseif a:match("^%-%-length=") then length = paper.number_option("fleet", a, false, 100)
+    elseif a:match("^%-%-workers=") then workers = paper.number_option("fleet", a, true, 1)
+    elseif a == "-h" or a == "--help" then print(usage); os.exit(0)
+    elseif a:sub(1, 1) == "-" then error(fmt("fleet: unknown option '%s'\n%s", a, usage), 0)
+    elseif dir == nil then dir = a
+    else error(fmt("fleet: more than one output directory ('%s', '%s')", dir, a), 0) end
+  end
+  local cfg = { passes = passes or (isquick and 20 or 200), length = length or (isquick and 200 or 1000),
+    quick = isquick or false, workers = workers, dir = dir or "results/fleet",
+    formats = isquick and { "png" } or { "png", "svg" } }
+  paper.mkdir(cfg.dir, "fleet")
+  return cfg
+end
+
+local ok, cfg = pcall(options, arg)
+if not ok then
+  io.stderr:write("vrsh: ", tostring(cfg), "\n")
+  os.exit(2)
+end
+local wall0 = paper.now()
+
+local r = road.iso8608 { class = "C", length = cfg.length, seed = 1 }
+local d = truck.new():describe()
+d.name = "quynh2011-air"
+for _, l in ipairs(d.links) do l.mu = nil end
+local air = truck.build(d)
+local mix = {}
+for _, v in ipairs(truck.library()) do
+  if v.name ~= "quarter" then mix[#mix + 1] = { truck = truck.new(v.name), share = 1 } end
+end
+
+local cases = {
+  { name = "paper", label = "paper's truck, 72 +- 5 km/h", opts = { vehicles = { truck.new() }, speed = { mean = 72, sd = 5 } } },
+  { name = "mixed", label = "library mix, 60-90 km/h", opts = { mix = mix, speed = { 60, 65, 70, 75, 80, 85, 90 } } },
+  { name = "air", label = "paper's truck, no friction, 72 +- 5 km/h", opts = { vehicles = { air }, speed = { mean = 72, sd = 5 } } },
+}
+local rows = {}
+for _, c in ipairs(cases) do
+  local o = { road = r, passes = cfg.passes, seed = 1, workers = cfg.workers, label = "fleet " .. c.name }
+  for k, v in pairs(c.opts) do o[k] = v end
+  local t0 = paper.now()
+  local f = fleet.run(o)
+  c.result = f
+  local rep = f.repeatability
+  rows[#rows + 1] = { case = c.label, passes = f.npasses, nu = f.nu,
+    p95_mean = 0.5 * (f.left.concentration + f.right.concentration),
+    max_mean = 0.5 * (f.left.weighted_max / f.left.nu + f.right.weighted_max / f.right.nu),
+    repeatability = rep.mean, pairs = rep.pairs, seconds = paper.now() - t0 }
+  f:csv(cfg.dir .. "/fleet_" .. c.name .. "_bins.csv")
+  for _, ext in ipairs(cfg.formats) do
+    plot.fleet { f, file = fmt("%s/fleet_W_%s.%s", cfg.dir, c.name, ext), size = { 1000, 500 },
+      title = fmt("W(x): %s, %d passes over %g m of level C", c.label, f.npasses, cfg.length) }
+  end
+  plot.fleet { f, what = "repeatability", file = fmt("%s/fleet_repeatability_%s.png", cfg.dir, c.name), size = { 600, 560 },
+    title = fmt("repeatability: %s", c.label) }
+end
+rows.columns = { "case", "passes", "nu", "p95_mean", "max_mean", "repeatability", "pairs", "seconds" }
+paper.save(cfg, "fleet", rows, rows.columns, fmt("Where the damage lands: %d passes over %g m of ISO level C; nu = mean "
+  .. "of W; p95_mean and max_mean = the 95th percentile and maximum of W over its mean (both tracks); repeatability = "
+  .. "mean correlation of the first passes' forces along the road", cfg.passes, cfg.length))
+local p, m, a = rows[1], rows[2], rows[3]
+print(fmt("Conclusion: the paper's truck concentrates its damage: the worst 5 %% of the road takes %.2fx the mean "
+  .. "fourth-power load (repeatability %.2f); a mixed fleet spreads it (%.2fx, repeatability %.2f); without friction "
+  .. "the paper's truck gives nu %.3f against %.3f.", p.p95_mean, p.repeatability, m.p95_mean, m.repeatability, a.nu, p.nu))
+print(fmt("(%.1f s; results in %s/)", paper.now() - wall0, cfg.dir))
