@@ -35,6 +35,9 @@ void sim_options_default(SimOptions *o)
     o->atol = 1e-9;
     o->out_dt = 1e-3;
     o->unchecked_dt = 0;
+    o->y0 = NULL;
+    o->on_sample = NULL;
+    o->sample_ctx = NULL;
     o->record = 1;
 }
 
@@ -57,6 +60,9 @@ typedef struct Run {
     SimRecord *rec;
     int record;
     long nrhs;
+    const double *y0;          /* initial state, or NULL: at rest */
+    void (*on_sample)(void *ctx, double t, const double *FT, const double *D, const double *y);
+    void *sample_ctx;
 } Run;
 
 static int record_row(SimRecord *r, const Run *run, double t, const double *FT, const double *D, const double *y)
@@ -93,6 +99,7 @@ static int record_row(SimRecord *r, const Run *run, double t, const double *FT, 
 static int take_sample(Run *run, double t, const double *FT, const double *D, const double *y)
 {
     metrics_add(&run->met, FT, D);
+    if (run->on_sample) run->on_sample(run->sample_ctx, t, FT, D, y);
     if (run->record && record_row(run->rec, run, t, FT, D, y) != 0) return SIM_ENOMEM;
     return SIM_OK;
 }
@@ -155,6 +162,7 @@ static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, Sim
     const Model *m = run->m;
     const int N = run->n;
     double y[VEH_MAXSTATE] = { 0 }, k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    if (run->y0) memcpy(y, run->y0, (size_t)N * sizeof y[0]);
     double t = 0.0, eps = 1e-9 * fmin(dt, out_dt);
     long k = 0;
     size_t j = j0;
@@ -228,6 +236,7 @@ static int run_adaptive(Run *run, int method, double h, double rtol, double atol
     int st = SIM_OK;
     if (!s || !c || !e) { snprintf(err, errlen, "out of memory for the stepper"); st = SIM_ENOMEM; goto done; }
     double y[VEH_MAXSTATE] = { 0 }, dy[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK], t = 0.0;
+    if (run->y0) memcpy(y, run->y0, N * sizeof y[0]);
     for (size_t j = j0; j <= j1; j++) {
         double ts = (double)j * out_dt;
         while (t < ts) {
@@ -364,7 +373,8 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
     }
     size_t j0 = (size_t)jf0, j1 = (size_t)jf1;
 
-    Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0 };
+    Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0, o->y0,
+                o->on_sample, o->sample_ctx };
     res->rec.ncol = ncol;
     res->rec.chunk_rows = SIM_CHUNK_BYTES / ((size_t)ncol * sizeof(double));
     res->veh = veh;

@@ -34,6 +34,13 @@ typedef struct SimOptions {
     double out_dt;     /* sample interval for statistics and record, s */
     int record;        /* keep the samples (SimRecord) */
     int unchecked_dt;  /* 1: skip RK4's stability check (tests of the blow-up path only) */
+    const double *y0;  /* initial state [q, qdot] (the vehicle's nstate values, deviations from
+                        * static equilibrium), NULL: at rest; must live through the run */
+    /* on_sample: when not NULL, called on the running thread with every
+     * sample the statistics see (t, the tyre forces, the suspension
+     * compressions, the state), e.g. to bin forces by road position */
+    void (*on_sample)(void *ctx, double t, const double *FT, const double *D, const double *y);
+    void *sample_ctx;
 } SimOptions;
 
 /* Defaults: speed NaN (must be set), warmup/duration/distance NaN, rk4,
