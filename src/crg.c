@@ -487,8 +487,19 @@ static int put_field(FILE *f, double v, int w)
     return fprintf(f, "%*.*e", w, w - 8, v) < 0 ? -1 : 0;
 }
 
+/* the shortest %g form that reads back as v */
+static const char *exact(char *b, size_t len, double v)
+{
+    for (int p = 15; p <= 17; p++) {
+        snprintf(b, len, "%.*g", p, v);
+        if (strtod(b, NULL) == v) break;
+    }
+    return b;
+}
+
 int crg_write(FILE *f, const Road *r, int kind)
 {
+    char b1[32], b2[32];
     static const char *const fmt[4] = { "KRBI", "KDBI", "LRFI", "LDFI" };
     double vl = r->v[0], vr = r->v[1];
     if (!(vl > vr) || !isfinite(vl) || !isfinite(vr)) { vl = CRG_DEFAULT_V; vr = -CRG_DEFAULT_V; }
@@ -499,10 +510,10 @@ int crg_write(FILE *f, const Road *r, int kind)
     bad |= fprintf(f, "$CT\nvrsh road profile: the left and right tracks of a road as two long\n"
                       "sections along a straight, level reference line (heights in m).\n"
                       "origin: %s\n$\n", origin) < 0;
-    bad |= fprintf(f, "$ROAD_CRG\nREFERENCE_LINE_START_U   = 0\nREFERENCE_LINE_END_U     = %.17g\n"
-                      "REFERENCE_LINE_INCREMENT = %.17g\n$\n", road_length(r), r->dx) < 0;
-    bad |= fprintf(f, "$KD_DEFINITION\n#:%s\nD:long section at v = %.17g,m\nD:long section at v = %.17g,m\n$\n",
-                   fmt[kind], vr, vl) < 0;
+    bad |= fprintf(f, "$ROAD_CRG\nREFERENCE_LINE_START_U   = 0\nREFERENCE_LINE_END_U     = %s\n"
+                      "REFERENCE_LINE_INCREMENT = %s\n$\n", exact(b1, sizeof b1, road_length(r)), exact(b2, sizeof b2, r->dx)) < 0;
+    bad |= fprintf(f, "$KD_DEFINITION\n#:%s\nD:long section at v = %s,m\n", fmt[kind], exact(b1, sizeof b1, vr)) < 0;
+    bad |= fprintf(f, "D:long section at v = %s,m\n$\n", exact(b2, sizeof b2, vl)) < 0;
     for (int k = 0; k < 72; k++) bad |= fputc('$', f) == EOF;   /* the separator */
     bad |= fputc('\n', f) == EOF;
     int dbl = kind == CRG_KDBI || kind == CRG_LDFI;

@@ -551,6 +551,12 @@ static int m_info(lua_State *L)
     if (r->cls[0]) { lua_pushstring(L, r->cls); lua_setfield(L, -2, "class"); }
     if (!isnan(r->Gd0)) { setnum(L, "Gd0", r->Gd0); setnum(L, "w", r->w); }
     lua_pushstring(L, r->origin); lua_setfield(L, -2, "origin");
+    if (r->missing) { lua_pushinteger(L, (lua_Integer)r->missing); lua_setfield(L, -2, "missing"); }
+    if (!isnan(r->v[0])) {
+        lua_createtable(L, 0, 2);
+        setnum(L, "left", r->v[0]); setnum(L, "right", r->v[1]);
+        lua_setfield(L, -2, "v");
+    }
     return 1;
 }
 
@@ -605,14 +611,16 @@ static int mm_tostring(lua_State *L)
     LRoad *u = luaL_checkudata(L, 1, ROAD_MT);
     if (!u->r) { lua_pushstring(L, "road (freed)"); return 1; }
     Road *r = u->r;
-    char buf[400], cls[64] = "", iri[80] = "";
+    char buf[400], cls[64] = "", iri[80] = "", more[96] = "";
     TrackStats st[2];
     double v[2];
     road_stats(r, st);
     if (r->cls[0]) snprintf(cls, sizeof cls, ", class %s (Gd0 %.4g m^3, w %.3g)", r->cls, r->Gd0, r->w);
     if (road_iri(r, v, buf, sizeof buf) == 0) snprintf(iri, sizeof iri, ", IRI %.3g/%.3g m/km", v[0], v[1]);
-    snprintf(buf, sizeof buf, "road: %.6g m, dx %.4g m%s, RMS %.3g/%.3g mm%s%s%s", road_length(r), r->dx, cls,
-             1e3 * st[0].rms, 1e3 * st[1].rms, iri, r->origin[0] ? ", " : "", r->origin);
+    if (!isnan(r->v[0])) snprintf(more, sizeof more, " (v %.4g/%.4g m)", r->v[0], r->v[1]);
+    if (r->missing) snprintf(more + strlen(more), sizeof more - strlen(more), ", %zu missing samples", r->missing);
+    snprintf(buf, sizeof buf, "road: %.6g m, dx %.4g m%s, RMS %.3g/%.3g mm%s%s%s%s", road_length(r), r->dx, cls,
+             1e3 * st[0].rms, 1e3 * st[1].rms, iri, r->origin[0] ? ", " : "", r->origin, more);
     lua_pushstring(L, buf);
     return 1;
 }

@@ -120,7 +120,7 @@ typedef struct Csv {
     long hdr_line;
     double hunit[MAXCELLS]; /* from a row of units under the header, 0 none */
     int has_units_row;
-    char sep, dec;          /* resolved at the first data line */
+    char sep, dec;          /* sep resolved at the first data line, dec (0: not yet) at the first that shows it */
     int trailing;           /* every data line ends with a separator */
     int ncols, col[3];      /* 0-based; col[0] < 0: no x column */
     double xs;
@@ -279,11 +279,7 @@ static int column_scale(Csv *c, int r, double *scale, char *err, size_t errlen)
 static int first_row(Csv *c, char **cell, int k, long ln, char *err, size_t errlen)
 {
     const ProfileOpts *o = c->o;
-    if (!(o->given & PO_DECIMAL)) {
-        c->dec = '.';
-        if (c->sep != ',')
-            for (int i = 0; i < k; i++) if (comma_number(cell[i])) { c->dec = ','; break; }
-    }
+    if (!(o->given & PO_DECIMAL) && c->sep == ',') c->dec = '.';
     c->ncols = k;
     if (!(o->given & PO_COLUMNS))          /* every cell is used: none may be empty */
         for (int i = 0; i < k; i++)
@@ -351,6 +347,10 @@ Road *profile_read_csv(LineReader *lr, const ProfileOpts *o, char *err, size_t e
             snprintf(err, errlen, "%s:%ld: expected %d columns like the first data line, got %d%s", c.path, ln, c.ncols, k,
                      semi && c.sep != ';' ? " (a ';'-separated file? give sep = ';')" : "");
             goto fail;
+        }
+        if (!c.dec) {        /* the decimal mark, from the first cell that shows one */
+            for (int i = 0; i < k && !c.dec; i++)
+                c.dec = comma_number(cell[i]) ? ',' : strchr(cell[i], '.') && looks_number(cell[i]) ? '.' : 0;
         }
         double v[3] = { 0, 0, 0 };
         for (int r = 0; r < 3; r++) {
