@@ -447,4 +447,43 @@ end
 -- peaks and envelope (lua/roadfriendly.lua draws it)
 function M.roadfriendly(r, o) return require("vrsh.roadfriendly").plot(r, o) end
 
+-- plot.iri(r [, opts]): the IRI of a road along it, segment by segment
+-- (r:iri{segment =}), left and right as steps, with the whole-road values
+-- as dashed lines.  opts: segment (m or "0.1mi", default 100), file, size,
+-- title, yrange, print.
+local known_iri = { segment = 1, file = 1, size = 1, title = 1, yrange = 1, print = 1 }
+function M.iri(r, o)
+  local fname = "plot.iri"
+  local mt = getmetatable(r)
+  if type(r) ~= "userdata" or type(mt) ~= "table" or mt.__name ~= "vrsh.road" then
+    error(fmt("%s: argument 1 must be a road (got %s)", fname, got(r)), 2)
+  end
+  o = o or {}
+  if type(o) ~= "table" then error(fmt("%s: argument 2 must be a table of options (got %s)", fname, got(o)), 2) end
+  check_options(fname, o, known_iri)
+  local ok, rows = pcall(r.iri, r, { segment = o.segment or 100 })
+  local ok2, whole
+  if ok then ok2, whole = pcall(r.iri, r) end
+  if not ok or not ok2 then
+    error(fmt("%s: %s", fname, tostring(ok and whole or rows):gsub("^road:iri: ", "")), 2)
+  end
+  local curves, len = {}, rows[#rows].to
+  for t, side in ipairs { "left", "right" } do
+    local c = { x = {}, y = {}, title = side, style = "lines lc " .. t }
+    for _, s in ipairs(rows) do
+      c.x[#c.x + 1] = s.from; c.y[#c.y + 1] = s[side]
+      c.x[#c.x + 1] = s.to; c.y[#c.y + 1] = s[side]
+    end
+    curves[t] = c
+    -- the whole road's value, dashed in the track's colour
+    curves[t + 2] = { x = { 0, len }, y = { whole[side], whole[side] }, style = "lines dashtype 2 lc " .. t,
+                      title = fmt("%s, whole road %.3g", side, whole[side]) }
+  end
+  local seg = rows[2] and (rows[1].to - rows[1].from) or rows[1].to
+  return M.curves { curves = curves, style = "lines", file = o.file, size = o.size, print = o.print, yrange = o.yrange,
+    xlabel = "distance (m)", ylabel = "IRI (m/km)",
+    title = o.title or fmt("IRI by %s m segment (whole road: left %.3g, right %.3g, mean %.3g m/km)", report.number(seg),
+                           whole.left, whole.right, whole.mean) }
+end
+
 return M
