@@ -8,6 +8,16 @@ SHAREDIR ?= $(PREFIX)/share/vrsh
 VERSION := 0.1.0
 
 PKGS    := lua5.4 gsl readline
+# make MPI=1: the cluster build (Open MPI, cluster.c with VRSH_MPI) as
+# ./vrsh-mpi, its objects in build-mpi/; the default build has no MPI
+MPI     ?= 0
+EXE     := vrsh
+ifeq ($(MPI),1)
+PKGS    += ompi-c
+EXE     := vrsh-mpi
+B       ?= build-mpi
+MPI_DEF := -DVRSH_MPI
+endif
 DEBS    := liblua5.4-dev libgsl-dev libreadline-dev pkg-config gnuplot-nox tmux
 
 CC      ?= cc
@@ -16,10 +26,10 @@ WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wwri
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 ALL_CFLAGS = -std=c99 $(OPT) $(WARN) -pthread -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600 \
-             -DVRSH_VERSION='"$(VERSION)"' -Isrc -Ibuild $(PKG_CFLAGS) $(CFLAGS)
+             -DVRSH_VERSION='"$(VERSION)"' $(MPI_DEF) -Isrc -I$(B) $(PKG_CFLAGS) $(CFLAGS)
 ALL_LIBS   = $(PKG_LIBS) -lpthread -lm $(LDFLAGS)
 
-B := build
+B ?= build
 # Files that include lua.h are main.c and l_*.c; everything else is the pure C core
 # (model, roads, numerics), unit-tested without Lua.
 LUA_SRC  := src/main.c $(wildcard src/l_*.c)
@@ -29,8 +39,13 @@ CORE_OBJ := $(CORE_SRC:src/%.c=$(B)/%.o)
 EMBED    := $(sort $(wildcard lua/*.lua lua/vehicles/*.lua)) man/vrsh-lua.7 man/vrsh.1 man/vrsh-model.7
 CTESTS   := $(patsubst tests/c/%.c,$(B)/tests/%,$(wildcard tests/c/test_*.c))
 
-.PHONY: all ctests debug check check-asan fuzz demo deps install uninstall clean bench
-all: vrsh
+.PHONY: all ctests debug check check-asan fuzz demo deps install uninstall clean bench mpi
+all: $(EXE)
+
+ifeq ($(MPI),1)
+vrsh-mpi: $(LUA_OBJ) $(CORE_OBJ) $(B)/embedded.o
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(ALL_LIBS)
+endif
 
 vrsh: $(LUA_OBJ) $(CORE_OBJ) $(B)/embedded.o
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(ALL_LIBS)
@@ -152,4 +167,4 @@ uninstall:
 	rm -rf $(DESTDIR)$(SHAREDIR)
 
 clean:
-	rm -rf build build-debug build-fuzz vrsh vrsh-debug
+	rm -rf build build-debug build-fuzz build-mpi vrsh vrsh-debug vrsh-mpi

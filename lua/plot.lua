@@ -74,6 +74,9 @@ end
 -- run(fname, body, kind, file, size) — body: the gnuplot lines after set
 -- terminal/output.  Returns the file name, or the dumb text.
 local function run(fname, body, kind, file, size)
+  -- on a cluster only rank 0 plots (vrsh-lua(7), RUNNING ON A CLUSTER)
+  local v = rawget(_G, "vrsh")
+  if v and v.rank and v.rank() ~= 0 then return kind == "dumb" and "" or file end
   if not gnuplot_available() then
     error(fmt("%s: gnuplot not found (looked for '%s' on PATH); install gnuplot (Debian: gnuplot-nox) to plot", fname, M.gnuplot), 3)
   end

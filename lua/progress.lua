@@ -22,6 +22,9 @@ end
 -- should a bar be drawn? opts.force draws always, opts.quiet never
 function M.enabled(opts)
   opts = opts or {}
+  -- on a cluster only rank 0 shows progress (vrsh-lua(7), RUNNING ON A CLUSTER)
+  local v = rawget(_G, "vrsh")
+  if v and v.rank and v.rank() ~= 0 then return false end
   if opts.force then return true end
   if opts.quiet then return false end
   return not quiet() and stderr_is_tty()

@@ -398,4 +398,17 @@ function M.json(value, path, opts)
   return M.write(path, out, "report.json")
 end
 
+-- on a cluster only rank 0 writes (vrsh-lua(7), RUNNING ON A CLUSTER): the
+-- other ranks compute the same tables and return what rank 0 returns
+do
+  local v = rawget(_G, "vrsh")
+  if v and v.rank and v.rank() ~= 0 then
+    local csv, json = M.csv, M.json
+    M.print = function() end
+    M.write = function(path) return path end
+    M.csv = function(rows, path, ...) if path == nil then return csv(rows, path, ...) end return path end
+    M.json = function(value, path, ...) if path == nil then return json(value, path, ...) end return path end
+  end
+end
+
 return M

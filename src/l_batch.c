@@ -9,6 +9,7 @@
  * thread and raises. */
 #include "vrsh.h"
 #include "batch.h"
+#include "cluster.h"
 #include "interrupt.h"
 #include "sim.h"
 #include "vehicle.h"
@@ -80,6 +81,85 @@ static int jobs_gc(lua_State *L)
     a->keys = NULL;
     a->n = 0;
     return 0;
+}
+
+/* a rank's share of the jobs: job own->idx[k] for k = 0, 1, ... */
+typedef struct OwnJobs { JobArray *a; const size_t *idx; } OwnJobs;
+enum { SIM_NOTRUN = -100 };         /* a job a failure elsewhere kept from starting */
+
+static int own_run(void *ctx, size_t k)
+{
+    OwnJobs *o = ctx;
+    return job_run(o->a, o->idx[k]);
+}
+
+/* After a batch on a cluster: every rank sends the jobs it ran (status,
+ * message, result) and takes the others'; returns the status every rank
+ * then reports: the lowest failing job's (its index in *failed), or
+ * BATCH_EINTR when any rank was interrupted. */
+static int exchange(JobArray *a, size_t n, int rank, int size, int st, size_t *failed, int cb_failed)
+{
+    int local_intr = st == BATCH_EINTR || cb_failed || (st == SIM_EINTR);
+    /* pack: [job index, status, message (256), result length, result] for each own job */
+    size_t cap = 0, len = 0;
+    char *buf = NULL;
+    int oom = 0;
+    for (size_t i = (size_t)rank; i < n && !local_intr; i += (size_t)size) {
+        Job *j = &a->jobs[i];
+        size_t rl = 0;
+        void *r = j->status == SIM_OK ? sim_result_pack(j->res, &rl) : NULL;
+        if (j->status == SIM_OK && !r) { oom = 1; break; }
+        size_t need = len + 2 * sizeof(long long) + sizeof j->err + sizeof(long long) + rl;
+        if (need > cap) {
+            size_t nc = cap ? 2 * cap : 1 << 16;
+            while (nc < need) nc *= 2;
+            char *nb = realloc(buf, nc);
+            if (!nb) { free(r); oom = 1; break; }
+            buf = nb; cap = nc;
+        }
+        long long hdr[2] = { (long long)i, j->status };
+        memcpy(buf + len, hdr, sizeof hdr); len += sizeof hdr;
+        memcpy(buf + len, j->err, sizeof j->err); len += sizeof j->err;
+        long long rll = (long long)rl;
+        memcpy(buf + len, &rll, sizeof rll); len += sizeof rll;
+        if (rl) memcpy(buf + len, r, rl);
+        len += rl;
+        free(r);
+    }
+    long flags = cluster_max((long)(local_intr ? 1 : 0) | (oom ? 2 : 0));
+    void *all = NULL;
+    size_t *lens = NULL;
+    int gst = cluster_allgatherv(buf, len, &all, &lens);
+    free(buf);
+    if (gst != 0) { free(all); free(lens); return BATCH_ENOMEM; }
+    int result = BATCH_OK;
+    size_t lowest = n;
+    const char *p = all;
+    for (int r = 0; r < size; r++) {
+        const char *end = p + lens[r];
+        while (p < end) {
+            long long hdr[2], rll;
+            memcpy(hdr, p, sizeof hdr); p += sizeof hdr;
+            Job *j = &a->jobs[hdr[0]];
+            if ((int)hdr[0] % size != rank) {           /* another rank's job */
+                j->status = (int)hdr[1];
+                memcpy(j->err, p, sizeof j->err);
+            }
+            p += sizeof j->err;
+            memcpy(&rll, p, sizeof rll); p += sizeof rll;
+            if ((int)hdr[0] % size != rank && j->status == SIM_OK &&
+                sim_result_unpack(j->res, j->veh, p, (size_t)rll) != 0)
+                result = BATCH_ENOMEM;
+            p += rll;
+            if (j->status != SIM_OK && j->status != SIM_NOTRUN && (size_t)hdr[0] < lowest) lowest = (size_t)hdr[0];
+        }
+    }
+    free(all);
+    free(lens);
+    if (flags & 1) return BATCH_EINTR;
+    if (flags & 2) return BATCH_ENOMEM;
+    if (lowest < n) { *failed = lowest; return a->jobs[lowest].status; }
+    return result;
 }
 
 /* pin (+1) or release (-1) the jobs' roads (refs table at index 4) while
@@ -245,8 +325,21 @@ static int batch_l_run(lua_State *L)
             return luaL_error(L, "simulate_batch: job %I: 'road' has been freed", (lua_Integer)i + 1);
         lua_pop(L, 1);
     }
+    /* on a cluster this rank runs every size-th job (by index), the longest
+     * of them first (own[]: in the cost order); the others' results arrive
+     * after the batch */
+    int rank = cluster_rank(), size = cluster_size();
+    size_t mine = n;
+    OwnJobs own = { a, a->order };
+    if (size > 1) {
+        mine = 0;
+        for (size_t k = 0; k < n; k++)
+            if (a->order[k] % (size_t)size == (size_t)rank) a->order[mine++] = a->order[k];
+        for (size_t k = 0; k < mine; k++) a->jobs[a->order[k]].status = SIM_NOTRUN;
+    }
     hold_roads(L, n, 1);
-    Batch *b = batch_start_ordered(n, workers, job_run, a, a->order);
+    Batch *b = size > 1 ? batch_start(mine, workers, own_run, &own)
+                        : batch_start_ordered(n, workers, job_run, a, a->order);
     if (!b) {
         hold_roads(L, n, -1);
         return luaL_error(L, "simulate_batch: cannot start worker threads");
@@ -271,7 +364,9 @@ static int batch_l_run(lua_State *L)
     }
     size_t failed = n;
     int st = batch_finish(b, &failed);
+    if (size > 1 && st != BATCH_OK && st != BATCH_EINTR && failed < mine) failed = a->order[failed];
     hold_roads(L, n, -1);
+    if (size > 1) st = exchange(a, n, rank, size, st, &failed, cb_failed);
     if (!lua_isnil(L, 7)) {
         /* clear the bar, whatever happened: even with Ctrl-C's hook armed */
         lua_Hook hook = lua_gethook(L);

@@ -7,6 +7,7 @@
  * lua/fleet_result.lua gives the result its methods and its printing. */
 #include "vrsh.h"
 #include "batch.h"
+#include "cluster.h"
 #include "fleet.h"
 #include "interrupt.h"
 #include "road.h"
@@ -61,9 +62,16 @@ static int fleet_gc(lua_State *L)
     return 0;
 }
 
-static int pass_job(void *ctx, size_t i)
+/* on a cluster a rank runs the chunk's passes i with (base + i) % size == rank */
+static int pass_job(void *ctx, size_t k)
 {
     Fleet *f = ctx;
+    size_t i = k;
+    int size = cluster_size();
+    if (size > 1) {
+        size_t first = ((size_t)cluster_rank() + (size_t)size - f->base % (size_t)size) % (size_t)size;
+        i = first + k * (size_t)size;
+    }
     size_t p = f->base + i;
     SimOptions o = f->o;
     o.speed = f->ps[p];
@@ -106,6 +114,69 @@ static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y;
+}
+
+/* After a chunk on a cluster: every rank sends the passes it ran (status,
+ * message, statistics, bins) and takes the others'; -1 when out of memory */
+static int exchange(Fleet *f, size_t m)
+{
+    int rank = cluster_rank(), size = cluster_size();
+    size_t cap = 0, len = 0;
+    char *buf = NULL;
+    int oom = 0;
+    for (size_t i = 0; i < m && !oom; i++) {
+        if ((f->base + i) % (size_t)size != (size_t)rank) continue;
+        size_t rl = 0, nb = f->pass[i].nb;
+        void *r = f->st[i] == SIM_OK ? sim_result_pack(&f->res[i], &rl) : NULL;
+        if (f->st[i] == SIM_OK && !r) { oom = 1; break; }
+        size_t bins = 6 * nb * sizeof(double) + 2 * nb * sizeof(int);
+        size_t need = len + 3 * sizeof(long long) + sizeof f->err[0] + rl + bins;
+        if (need > cap) {
+            size_t nc = cap ? 2 * cap : 1 << 16;
+            while (nc < need) nc *= 2;
+            char *nbuf = realloc(buf, nc);
+            if (!nbuf) { free(r); oom = 1; break; }
+            buf = nbuf; cap = nc;
+        }
+        long long hdr[3] = { (long long)i, f->st[i], (long long)rl };
+        memcpy(buf + len, hdr, sizeof hdr); len += sizeof hdr;
+        memcpy(buf + len, f->err[i], sizeof f->err[0]); len += sizeof f->err[0];
+        if (rl) memcpy(buf + len, r, rl);
+        len += rl;
+        free(r);
+        memcpy(buf + len, f->pass[i].F, 6 * nb * sizeof(double)); len += 6 * nb * sizeof(double);
+        memcpy(buf + len, f->pass[i].n, 2 * nb * sizeof(int)); len += 2 * nb * sizeof(int);
+    }
+    if (cluster_max(oom) != 0) { free(buf); return -1; }
+    void *all = NULL;
+    size_t *lens = NULL;
+    int gst = cluster_allgatherv(buf, len, &all, &lens);
+    free(buf);
+    if (gst != 0) return -1;
+    const char *p = all;
+    int bad = 0;
+    for (int r = 0; r < size; r++) {
+        const char *end = p + lens[r];
+        while (p < end) {
+            long long hdr[3];
+            memcpy(hdr, p, sizeof hdr); p += sizeof hdr;
+            size_t i = (size_t)hdr[0], nb = f->pass[i].nb;
+            int theirs = r != rank;
+            if (theirs) { f->st[i] = (int)hdr[1]; memcpy(f->err[i], p, sizeof f->err[0]); }
+            p += sizeof f->err[0];
+            if (theirs && f->st[i] == SIM_OK &&
+                sim_result_unpack(&f->res[i], f->veh[f->pv[f->base + i]], p, (size_t)hdr[2]) != 0) bad = 1;
+            p += hdr[2];
+            if (theirs) {
+                memcpy(f->pass[i].F, p, 6 * nb * sizeof(double));
+                memcpy(f->pass[i].n, p + 6 * nb * sizeof(double), 2 * nb * sizeof(int));
+            }
+            p += 6 * nb * sizeof(double) + 2 * nb * sizeof(int);
+        }
+    }
+    free(all);
+    free(lens);
+    return cluster_max(bad) ? -1 : 0;
 }
 
 /* fleet.run{road =, vehicles = | mix =, passes =, speed =, seed =, dx =, workers =, progress =} */
@@ -266,7 +337,13 @@ static int fleet_l_run(lua_State *L)
                 return luaL_error(L, FN ": out of memory for the bins");
         }
         vrsh_road_hold(L, road_idx, 1);
-        Batch *b = batch_start(m, workers, pass_job, f);
+        int size = cluster_size(), rank = cluster_rank();
+        size_t mine = m;
+        if (size > 1) {
+            mine = 0;
+            for (size_t i = 0; i < m; i++) mine += (base + i) % (size_t)size == (size_t)rank;
+        }
+        Batch *b = batch_start(mine, workers, pass_job, f);
         if (!b) { vrsh_road_hold(L, road_idx, -1); return luaL_error(L, FN ": cannot start worker threads"); }
         int over = 0, cb_failed = 0;
         size_t done = 0;
@@ -285,6 +362,16 @@ static int fleet_l_run(lua_State *L)
         size_t fi = m;
         int st = batch_finish(b, &fi);
         vrsh_road_hold(L, road_idx, -1);
+        if (size > 1) {
+            /* every rank learns every pass; the same verdict everywhere */
+            long intr = cluster_max(st == BATCH_EINTR || st == SIM_EINTR || interrupted);
+            if (intr) { interrupted = 1; st = BATCH_EINTR; }
+            else if (exchange(f, m) != 0) return luaL_error(L, FN ": out of memory exchanging the passes");
+            else {
+                st = BATCH_OK;
+                for (size_t i = 0; i < m; i++) if (f->st[i] != SIM_OK) { st = f->st[i]; fi = i; break; }
+            }
+        }
         if (st == BATCH_EINTR || (st == SIM_EINTR)) interrupted = 1;
         else if (st != BATCH_OK) {
             failed = 1;

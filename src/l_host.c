@@ -4,6 +4,7 @@
  * text through a pager in the session, vrsh.clock() a wall clock and
  * vrsh.cores() the processor count. */
 #include "vrsh.h"
+#include "cluster.h"
 #include "interrupt.h"
 #include <signal.h>
 #include <stdio.h>
@@ -124,6 +125,11 @@ void vrsh_page(lua_State *L, const char *text, size_t len)
     vrsh_interrupt_clear();
 }
 
+/* vrsh.rank(), vrsh.size(): this process's place on a cluster (0 and 1
+ * without MPI) */
+static int l_rank(lua_State *L) { lua_pushinteger(L, cluster_rank()); return 1; }
+static int l_size(lua_State *L) { lua_pushinteger(L, cluster_size()); return 1; }
+
 /* vrsh.page(text) */
 static int l_page(lua_State *L)
 {
@@ -146,6 +152,10 @@ int vrsh_open_host(lua_State *L)
     lua_setfield(L, -2, "clock");
     lua_pushcfunction(L, l_cores);
     lua_setfield(L, -2, "cores");
+    lua_pushcfunction(L, l_rank);
+    lua_setfield(L, -2, "rank");
+    lua_pushcfunction(L, l_size);
+    lua_setfield(L, -2, "size");
     lua_pop(L, 1);
     return 0;
 }

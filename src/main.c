@@ -4,6 +4,7 @@
  * that appends a traceback, and Ctrl-C arms a hook that raises
  * "interrupted" in Lua code while C loops poll vrsh_interrupted(). */
 #include "vrsh.h"
+#include "cluster.h"
 #include "interrupt.h"
 #include <lualib.h>
 #include <stdio.h>
@@ -309,6 +310,7 @@ int main(int argc, char **argv)
     }
     if (o.help) { print_usage(stdout); return 0; }
     if (o.version) { print_version(); return 0; }
+    cluster_init(&argc, &argv);                    /* MPI (make MPI=1), else nothing */
     lua_State *L = luaL_newstate();
     if (L == NULL) { fprintf(stderr, "%s: cannot create the Lua state: not enough memory\n", progname); return 1; }
     globalL = L;
@@ -323,5 +325,6 @@ int main(int argc, char **argv)
     report(L, status);
     globalL = NULL;
     lua_close(L);
+    cluster_finalize();
     return (status == LUA_OK && ok) ? EXIT_SUCCESS : EXIT_FAILURE;
 }
