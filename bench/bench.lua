@@ -344,6 +344,37 @@ if want(8) then
 end
 
 ---------------------------------------------------------------------------
+-- 9. the cluster build: a 400-run sweep on 1, 2 and 4 ranks
+---------------------------------------------------------------------------
+if want(9) then
+  local f = io.open("vrsh-mpi")
+  local mpirun = os.execute("command -v mpirun >/dev/null 2>&1")
+  if not f or not mpirun then
+    row("9 cluster", "400-run sweep under mpirun", "not built (make MPI=1) or no mpirun")
+  else
+    f:close()
+    say("9. cluster ...")
+    local function run(cmd)
+      local p = io.popen(cmd .. " 2>/dev/null")
+      local s = p:read("a"); p:close()
+      local n, w, v = s:match("(%d+) ([%d.]+) (%S+)")
+      return tonumber(n), tonumber(w), v
+    end
+    local n0, w0, v0 = run(VRSH .. " -q bench/mpi_sweep.lua")
+    row("9 cluster", "400-run sweep, plain build, one process (s)", w0 and fmt("%.2f", w0) or "failed")
+    for _, ranks in ipairs { 1, 2, 4 } do
+      local n, w, v = run(fmt("mpirun --allow-run-as-root --oversubscribe -n %d ./vrsh-mpi -q bench/mpi_sweep.lua", ranks))
+      row("9 cluster", fmt("the same on %d rank%s (%s), s", ranks, ranks > 1 and "s" or "",
+        ranks * 2 > NCORES and fmt("oversubscribed: %d ranks x %d threads on %d cores", ranks, NCORES, NCORES) or "every core"),
+        w and fmt("%.2f (%s; same result: %s)", w, w0 and fmt("%.2fx one process", w0 / w) or "-", tostring(v == v0)) or "failed")
+      if ranks == 1 and w and w0 then
+        row("9 cluster", "  MPI path overhead per job (1 rank against the plain build), ms", fmt("%.3f", (w - w0) / n * 1e3))
+      end
+    end
+  end
+end
+
+---------------------------------------------------------------------------
 -- the table
 ---------------------------------------------------------------------------
 local head = {
