@@ -8,7 +8,7 @@
 -- (tests/test_report.lua checks these lists against the modules).
 local lazy_names = {
   report = { "columns", "csv", "json", "number", "print", "table", "write" },
-  plot = { "curves", "fleet", "frf", "gnuplot", "roadfriendly", "series" },
+  plot = { "curves", "fleet", "frf", "gnuplot", "iri", "roadfriendly", "series" },
   sweep = { "crossing", "metrics", "run", "safe_speed" },
 }
 for _, name in ipairs { "report", "plot", "sweep" } do
