@@ -8,10 +8,11 @@ function test(name, fn) tests[#tests + 1] = { name = name, fn = fn } end
 
 local function fmt(v) return type(v) == "number" and string.format("%.12g", v) or tostring(v) end
 
--- near(got, want, rtol [, atol [, what]]): |got - want| <= atol + rtol*|want|
+-- near(got, want, rtol [, atol [, what]]): |got - want| <= atol + rtol*|want|,
+-- written so that a NaN (got, want or the tolerance) fails
 function near(got, want, rtol, atol, what)
   atol = atol or 0
-  if type(got) ~= "number" or got ~= got or math.abs(got - want) > atol + rtol * math.abs(want) then
+  if type(got) ~= "number" or type(want) ~= "number" or not (math.abs(got - want) <= atol + rtol * math.abs(want)) then
     error(string.format("%s%s, expected %s (rtol %g, atol %g)", what and (what .. " = ") or "",
       fmt(got), fmt(want), rtol, atol), 2)
   end

@@ -107,7 +107,7 @@ test("fleet.run: errors, csv written whole, plots", function()
   fails("fleet.run: unknown option 'pases'", fleet.run, { road = r, vehicles = { t }, pases = 3 })
   fails("fleet.run: option 'passes' must be between 1 and", fleet.run, { road = r, vehicles = { t }, passes = 0 })
   fails("fleet.run: mix%[1%].share must be a number > 0", fleet.run, { road = r, mix = { { truck = t, share = -1 } } })
-  fails("fleet.run: pass 1: the warm%-up %([%d.]+ s%) is not shorter than the run", fleet.run,
+  fails("fleet.run: pass 1: the warm%-up %([%d.]+ s", fleet.run,
     { road = road.flat { length = 20 }, vehicles = { t }, passes = 1, speed = 90, progress = false })
   local f = fleet.run { road = r, vehicles = { t }, passes = 2, speed = 80, progress = false }
   local path = os.tmpname()

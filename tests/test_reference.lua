@@ -428,7 +428,7 @@ end
 local function compare_factors(c, r, tol, label)
   local bad = {}
   local function cmp(what, got, want, rtol, atol)
-    if type(got) ~= "number" or got ~= got or math.abs(got - want) > atol + rtol * math.abs(want) then
+    if type(got) ~= "number" or not (math.abs(got - want) <= atol + rtol * math.abs(want)) then
       bad[#bad + 1] = string.format("%s = %.10g, reference %.10g (diff %.3g)", what, got or 0 / 0, want,
         (got or 0 / 0) - want)
     end

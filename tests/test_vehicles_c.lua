@@ -196,7 +196,7 @@ local function compare_factors(c, r, label, tol)
   tol = tol or { rel = 1e-6, abs = 1e-9, pct = 2e-3, share = 1e-12 }
   local bad = {}
   local function cmp(what, got, want, rtol, atol)
-    if type(got) ~= "number" or got ~= got or math.abs(got - want) > atol + rtol * math.abs(want) then
+    if type(got) ~= "number" or not (math.abs(got - want) <= atol + rtol * math.abs(want)) then
       bad[#bad + 1] = string.format("%s = %s, reference %.10g", what, type(got) == "number"
         and string.format("%.10g (diff %.3g)", got, got - want) or tostring(got), want)
     end
