@@ -498,7 +498,10 @@ static int m_iri(lua_State *L)
     }
     static const char *const cols[] = { "from", "to", "left", "right", "mean", "hri" };
     size_t cap = road_iri_nseg(r, seg), n;
-    if (cap > IRI_MAXSEG) luaL_error(L, "%s: more than %d segments of %f m", fn, IRI_MAXSEG, seg);
+    if (cap > IRI_MAXSEG) {
+        char b1[32];
+        luaL_error(L, "%s: more than %d segments of %s m", fn, IRI_MAXSEG, vrsh_fmtnum(b1, sizeof b1, seg));
+    }
     IriSegment *sg = lua_newuserdatauv(L, cap * sizeof *sg, 0);     /* Lua's memory: nothing leaks */
     if (road_iri_segments(r, seg, sg, cap, &n, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
     lua_createtable(L, (int)n, 1);
@@ -618,7 +621,7 @@ static int mm_tostring(lua_State *L)
     if (r->cls[0]) snprintf(cls, sizeof cls, ", class %s (Gd0 %.4g m^3, w %.3g)", r->cls, r->Gd0, r->w);
     if (road_iri(r, v, buf, sizeof buf) == 0) snprintf(iri, sizeof iri, ", IRI %.3g/%.3g m/km", v[0], v[1]);
     if (!isnan(r->v[0])) snprintf(more, sizeof more, " (v %.4g/%.4g m)", r->v[0], r->v[1]);
-    if (r->missing) snprintf(more + strlen(more), sizeof more - strlen(more), ", %zu missing samples", r->missing);
+    if (r->missing) snprintf(more + strlen(more), sizeof more - strlen(more), ", %zu missing sample%s", r->missing, r->missing == 1 ? "" : "s");
     snprintf(buf, sizeof buf, "road: %.6g m, dx %.4g m%s, RMS %.3g/%.3g mm%s%s%s%s", road_length(r), r->dx, cls,
              1e3 * st[0].rms, 1e3 * st[1].rms, iri, r->origin[0] ? ", " : "", r->origin, more);
     lua_pushstring(L, buf);

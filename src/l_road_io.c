@@ -103,6 +103,7 @@ int vrsh_road_load(lua_State *L)
     const char *fn = "road.load";
     const char *path = luaL_checkstring(L, 1);
     ProfileOpts o = { 0 };
+    char b1[32], b2[32];
     if (!lua_isnoneornil(L, 2)) {
         vrsh_checkopts(L, 2, fn, names, VRSH_OPTS_ONE);
         if ((o.hscale = unit_opt(L, 2, fn, "units", &o.hunit)) > 0) o.given |= PO_UNITS;
@@ -116,7 +117,7 @@ int vrsh_road_load(lua_State *L)
         columns_opt(L, 2, fn, "channels", 0, o.chan, NULL, 2);
         if (o.chan[0]) o.given |= PO_CHANNELS;
         if (num_opt(L, 2, fn, "dx", &o.dx)) {
-            if (!(o.dx > 0) || !(o.dx <= 1e3)) luaL_error(L, "%s: option 'dx' must be > 0 and <= 1000 (got %f)", fn, o.dx);
+            if (!(o.dx > 0) || !(o.dx <= 1e3)) luaL_error(L, "%s: option 'dx' must be > 0 and <= 1000 (got %s)", fn, vrsh_fmtnum(b1, sizeof b1, o.dx));
             if (o.col[0] || o.colname[0]) luaL_error(L, "%s: options 'dx' and 'columns.x' exclude each other", fn);
             o.given |= PO_DX;
         }
@@ -134,12 +135,14 @@ int vrsh_road_load(lua_State *L)
                     luaL_error(L, "%s: option 'v' needs %s = a lateral position in m (left +, right -)", fn, vk[k]);
             }
             if (o.v[0] < o.v[1])
-                luaL_error(L, "%s: option 'v' must have left >= right: v grows to the left (got left %f, right %f)", fn, o.v[0], o.v[1]);
+                luaL_error(L, "%s: option 'v' must have left >= right: v grows to the left (got left %s, right %s)", fn,
+                           vrsh_fmtnum(b1, sizeof b1, o.v[0]), vrsh_fmtnum(b2, sizeof b2, o.v[1]));
             o.given |= PO_V;
         }
         lua_pop(L, 1);
         if (num_opt(L, 2, fn, "max_step", &o.max_step)) {
-            if (!(o.max_step > 0)) luaL_error(L, "%s: option 'max_step' must be > 0 m (got %f; math.huge for no limit)", fn, o.max_step);
+            if (!(o.max_step > 0)) luaL_error(L, "%s: option 'max_step' must be > 0 m (got %s; math.huge for no limit)", fn,
+                                              vrsh_fmtnum(b1, sizeof b1, o.max_step));
             o.given |= PO_MAXSTEP;
         }
     }

@@ -149,6 +149,57 @@ TEST(fit_and_bands)
     NEAR(nc[0], 0.1 * pow(2, -2.0 / 3), 1e-12, 0);
 }
 
+TEST(iri_segments)
+{
+    /* 1000 m at 0.05 m: base 5 samples (b = 0.25 m), slope samples at the
+     * middles of their windows, (i + 2.5) dx: 2000 per 100 m segment, b/2
+     * fewer (1998) in the first and the last; weighted by those counts the
+     * segments give the whole-road IRI and HRI */
+    IsoSpec s; iso8608_defaults(&s);
+    s.length = 1000; s.dx = 0.05; s.seed = 17;
+    char err[200];
+    Road *r = iso8608_generate(&s, err, sizeof err);
+    CHECK(r, "%s", err);
+    if (!r) return;
+    IriSegment sg[12];
+    size_t n = 0;
+    CHECK(road_iri_nseg(r, 100) == 10, "nseg %zu", road_iri_nseg(r, 100));
+    CHECK(road_iri_segments(r, 100, sg, 12, &n, err, sizeof err) == 0 && n == 10, "%zu segments: %s", n, err);
+    double iri[2], hri, sum[3] = { 0, 0, 0 };
+    size_t tot = 0;
+    CHECK(road_iri(r, iri, err, sizeof err) == 0 && road_hri(r, &hri, err, sizeof err) == 0, "%s", err);
+    for (size_t k = 0; k < n; k++) {
+        size_t want = k == 0 || k == n - 1 ? 1998 : 2000;
+        CHECK(sg[k].n == want, "segment %zu: %zu slope samples, want %zu", k, sg[k].n, want);
+        CHECK(sg[k].from == 100.0 * (double)k && sg[k].to == 100.0 * (double)(k + 1), "segment %zu: %g .. %g", k, sg[k].from, sg[k].to);
+        CHECK(sg[k].hri <= 0.5 * (sg[k].iri[0] + sg[k].iri[1]), "segment %zu: HRI %g above the MRI", k, sg[k].hri);
+        sum[0] += sg[k].iri[0] * (double)sg[k].n; sum[1] += sg[k].iri[1] * (double)sg[k].n; sum[2] += sg[k].hri * (double)sg[k].n;
+        tot += sg[k].n;
+    }
+    CHECK(tot == r->n - 5, "%zu slope samples in all, want %zu", tot, r->n - 5);
+    NEAR(sum[0] / (double)tot, iri[0], 1e-13, 0);
+    NEAR(sum[1] / (double)tot, iri[1], 1e-13, 0);
+    NEAR(sum[2] / (double)tot, hri, 1e-13, 0);
+    /* too short a segment, too little room, too many segments */
+    CHECK(road_iri_segments(r, 0.2, sg, 12, &n, err, sizeof err) != 0 && strstr(err, "at least 0.25 m"), "%s", err);
+    CHECK(road_iri_segments(r, 50, sg, 12, &n, err, sizeof err) != 0 && strstr(err, "20 segments, room for 12"), "%s", err);
+    CHECK(road_iri_nseg(r, 0.0005) == IRI_MAXSEG + 1, "nseg cap");
+    road_free(r);
+    /* dx >= 0.25: no smoothing, the sample's middle is x_i + dx/2: 100.5 m
+     * at 0.5 m have 201 slope samples at 0.25 .. 100.25 m, so 50 m segments
+     * leave one for the last 0.5 m, and 100.4 m segments none for the last
+     * 0.1 m, which joins the segment before */
+    double h[202];
+    for (int i = 0; i < 202; i++) h[i] = 0.003 * sin(0.7 * i);
+    r = road_new(202, 0.5, h, h, err, sizeof err);
+    CHECK(road_iri_segments(r, 50, sg, 12, &n, err, sizeof err) == 0, "%s", err);
+    CHECK(n == 3 && sg[0].n == 100 && sg[1].n == 100 && sg[2].n == 1 && sg[2].to == 100.5, "%zu segments, last %zu samples to %g",
+          n, sg[n - 1].n, sg[n - 1].to);
+    CHECK(road_iri_segments(r, 100.4, sg, 12, &n, err, sizeof err) == 0, "%s", err);
+    CHECK(n == 1 && sg[0].to == 100.5 && sg[0].n == 201, "a last piece without samples joins: %zu segments to %g", n, sg[0].to);
+    road_free(r);
+}
+
 int main(void)
 {
     RUN(iri_sine_closed_form);
@@ -157,5 +208,6 @@ int main(void)
     RUN(welch_parseval_sine);
     RUN(stats);
     RUN(fit_and_bands);
+    RUN(iri_segments);
     return ctest_failed != 0;
 }
