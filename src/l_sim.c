@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #define RESULT_MT "vrsh.result"
@@ -24,8 +25,11 @@ typedef struct LResult {
 } LResult;
 
 static const char *const opt_names[] = {
-    "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt", "record", "initial", NULL
+    "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt", "record", "initial",
+    "cover", "points", NULL
 };
+static const char *const point_fields[] = { "name", "body", "x", "y", NULL };
+static const char *const record_fields[] = { "every", NULL };
 
 /* the number in field `name` of the table at idx; *given: whether the field is there */
 static double optnum(lua_State *L, int idx, const char *name, const char *fname, int *given)
@@ -44,6 +48,61 @@ static int badopt(lua_State *L, const char *fname, const char *name, const char 
 {
     char buf[32];
     return luaL_error(L, "%s: option '%s' must be %s (got %s)", fname, name, rule, vrsh_fmtnum(buf, sizeof buf, got));
+}
+
+/* a string field of the point table at idx into dst; "" when absent */
+static void point_name(lua_State *L, int idx, const char *key, char *dst, size_t len, const char *fname, int i)
+{
+    int t = vrsh_optfield(L, idx, key);
+    dst[0] = '\0';
+    if (t != LUA_TNIL) {
+        size_t n;
+        const char *v = lua_tolstring(L, -1, &n);
+        if (t != LUA_TSTRING || n == 0 || n >= len)
+            luaL_error(L, "%s: option 'points'[%d]: '%s' must be a name of 1 to %d characters", fname, i, key, (int)len - 1);
+        memcpy(dst, v, n + 1);
+    }
+    lua_pop(L, 1);
+}
+
+/* option `points`: a list of "seat" (the default seat point) or {name =,
+ * body =, x =, y =}; the vehicle-dependent checks are sim_run's */
+static void read_points(lua_State *L, int idx, SimOptions *o, const char *fname)
+{
+    int t = vrsh_optfield(L, idx, "points");
+    if (t == LUA_TNIL) { lua_pop(L, 1); return; }
+    if (t != LUA_TTABLE)
+        luaL_error(L, "%s: option 'points' must be a list of \"seat\" or {name =, body =, x =, y =} (got %s)", fname,
+                   luaL_typename(L, -1));
+    int pts = lua_gettop(L);
+    lua_Integer n = (lua_Integer)lua_rawlen(L, pts);
+    if (n > SIM_MAXPOINT) luaL_error(L, "%s: option 'points' has %d points, at most %d", fname, (int)n, SIM_MAXPOINT);
+    for (lua_Integer i = 1; i <= n; i++) {
+        SimPoint *p = &o->point[i - 1];
+        p->x = p->y = NAN;
+        p->body[0] = '\0';
+        int pt = lua_rawgeti(L, pts, i);
+        if (pt == LUA_TSTRING && strcmp(lua_tostring(L, -1), "seat") == 0) {
+            strcpy(p->name, "seat");
+        } else if (pt == LUA_TTABLE) {
+            int e = lua_gettop(L);
+            char fn[64];
+            snprintf(fn, sizeof fn, "%s: option 'points'[%d]", fname, (int)i);
+            vrsh_checkopts(L, e, fn, point_fields, VRSH_OPTS_LIST);
+            point_name(L, e, "name", p->name, sizeof p->name, fname, (int)i);
+            if (!p->name[0]) luaL_error(L, "%s: option 'points'[%d] needs a name", fname, (int)i);
+            point_name(L, e, "body", p->body, sizeof p->body, fname, (int)i);
+            int given;
+            p->x = optnum(L, e, "x", fn, &given);
+            p->y = optnum(L, e, "y", fn, &given);
+        } else {
+            luaL_error(L, "%s: option 'points'[%d] must be \"seat\" or {name =, body =, x =, y =} (got %s)", fname,
+                       (int)i, pt == LUA_TSTRING ? lua_tostring(L, -1) : luaL_typename(L, -1));
+        }
+        lua_pop(L, 1);
+    }
+    o->npoint = (int)n;
+    lua_pop(L, 1);
 }
 
 /* Read simulate's options from the table at idx into o (speed in km/h
@@ -89,10 +148,31 @@ void vrsh_sim_options(lua_State *L, int idx, SimOptions *o, const char *fname)
     }
     lua_pop(L, 1);
     t = vrsh_optfield(L, idx, "record");
-    if (t != LUA_TNIL && t != LUA_TBOOLEAN)
-        luaL_error(L, "%s: option 'record' must be a boolean (got %s)", fname, luaL_typename(L, -1));
+    if (t != LUA_TNIL && t != LUA_TBOOLEAN && t != LUA_TTABLE)
+        luaL_error(L, "%s: option 'record' must be a boolean (got %s) or a table {every = s}", fname, luaL_typename(L, -1));
     if (t == LUA_TBOOLEAN) o->record = lua_toboolean(L, -1);
+    if (t == LUA_TTABLE) {                        /* a thinned record: {every = s} */
+        char fn[64];
+        snprintf(fn, sizeof fn, "%s: option 'record'", fname);
+        vrsh_checkopts(L, -1, fn, record_fields, VRSH_OPTS_LIST);
+        double every = optnum(L, lua_gettop(L), "every", fn, &given);
+        if (!given) luaL_error(L, "%s: option 'record' as a table needs 'every' (s between rows)", fname);
+        if (!(isfinite(every) && every > 0.0)) badopt(L, fname, "record.every", "> 0 s", every);
+        o->record_every = every;
+    }
     lua_pop(L, 1);
+    t = vrsh_optfield(L, idx, "cover");
+    if (t != LUA_TNIL) {
+        const char *sp = t == LUA_TSTRING ? lua_tostring(L, -1) : "";
+        int found = -1;
+        for (int i = 0; i < 3; i++) if (strcmp(sp, sim_cover_names[i]) == 0) found = i;
+        if (found < 0)
+            luaL_error(L, "%s: option 'cover' must be \"road\", \"event\" or \"auto\" (got %s)", fname,
+                       t == LUA_TSTRING ? sp : luaL_typename(L, -1));
+        o->cover = found;
+    }
+    lua_pop(L, 1);
+    read_points(L, idx, o, fname);
     if (vrsh_optfield(L, idx, "initial") != LUA_TNIL && strncmp(fname, "simulate_batch", 14) == 0)
         luaL_error(L, "%s: option 'initial' is for simulate only (a batch job starts at rest)", fname);
     lua_pop(L, 1);
@@ -143,6 +223,7 @@ static const double *initial_state(lua_State *L, int idx, const Vehicle *v)
 }
 
 static double record_bytes(const SimResult *res);
+static const char *fmtbytes(char *buf, size_t len, double b);
 
 static LResult *checkresult(lua_State *L, int idx)
 {
@@ -176,6 +257,103 @@ SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx)
     return &u->res;
 }
 
+/* ---- a single run's progress and warnings ---------------------------------- */
+
+#define WARN_RECORD_BYTES 256e6   /* a record worth noticing */
+#define PROGRESS_AFTER 2.0        /* s of wall time before a run shows a bar */
+
+typedef struct RunProgress {
+    lua_State *L;
+    double start;                 /* wall clock at t = 0 */
+    int bar;                      /* registry ref of the progress bar, LUA_NOREF: none yet */
+    int off;                      /* no bar: not a terminal, quiet, or it failed */
+    int failed;                   /* the bar's Lua code raised: stop (the message is in ->err) */
+} RunProgress;
+
+static double wall(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* (total, label) -> bar or false: the progress bar of lua/progress.lua when
+ * one is to be drawn */
+static int new_bar(lua_State *L)
+{
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "vrsh.progress");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, "enabled");
+    lua_call(L, 0, 1);
+    if (!lua_toboolean(L, -1)) { lua_pushboolean(L, 0); return 1; }
+    lua_pop(L, 1);
+    lua_getfield(L, -1, "new");
+    lua_pushvalue(L, 1);
+    lua_newtable(L);
+    lua_pushvalue(L, 2);
+    lua_setfield(L, -2, "label");
+    lua_call(L, 2, 1);
+    return 1;
+}
+
+/* (bar, done, elapsed) or (bar) to finish */
+static int call_bar(lua_State *L)
+{
+    int finish = lua_gettop(L) == 1;
+    lua_getfield(L, 1, finish ? "finish" : "update");
+    lua_insert(L, 1);
+    lua_call(L, lua_gettop(L) - 1, 0);
+    return 0;
+}
+
+/* sim_run's callback, on this thread: at t = 0 the plan (a warning for a
+ * big record), then a bar once the run has taken PROGRESS_AFTER seconds */
+static int run_progress(void *ctx, const SimResult *res, double t)
+{
+    RunProgress *p = ctx;
+    lua_State *L = p->L;
+    char b[32];
+    if (t == 0.0) {
+        p->start = wall();
+        if (res->rec_bytes > WARN_RECORD_BYTES) {
+            fflush(stdout);
+            fprintf(stderr, "simulate: the record will hold %s (%.0f s of %d columns every %g s); "
+                    "record = false or record = {every = ...} keeps less, and _ = nil frees a printed result\n",
+                    fmtbytes(b, sizeof b, res->rec_bytes), res->duration - res->warmup,
+                    vehicle_ncol(res->veh) + res->npoint, res->out_dt * (double)res->rec_stride);
+            fflush(stderr);
+        }
+        return 0;
+    }
+    double el = wall() - p->start;
+    if (p->off || el < PROGRESS_AFTER) return 0;
+    if (p->bar == LUA_NOREF) {
+        lua_pushcfunction(L, new_bar);
+        lua_pushinteger(L, (lua_Integer)ceil(res->duration));
+        lua_pushliteral(L, "simulate (s)");
+        if (lua_pcall(L, 2, 1, 0) != LUA_OK || !lua_istable(L, -1)) {
+            p->failed = !lua_isboolean(L, -1);      /* an error: stop; false: no bar */
+            p->off = 1;
+            if (p->failed) p->bar = luaL_ref(L, LUA_REGISTRYINDEX);   /* keeps the message */
+            else lua_pop(L, 1);
+            return p->failed;
+        }
+        p->bar = luaL_ref(L, LUA_REGISTRYINDEX);
+    }
+    lua_pushcfunction(L, call_bar);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, p->bar);
+    lua_pushinteger(L, (lua_Integer)floor(t));
+    lua_pushnumber(L, el);
+    if (lua_pcall(L, 3, 0, 0) != LUA_OK) {
+        luaL_unref(L, LUA_REGISTRYINDEX, p->bar);
+        p->bar = luaL_ref(L, LUA_REGISTRYINDEX);      /* now the message */
+        p->failed = p->off = 1;
+        return 1;
+    }
+    return 0;
+}
+
 /* simulate(t, r, opts) -> result */
 static int l_simulate(lua_State *L)
 {
@@ -192,8 +370,20 @@ static int l_simulate(lua_State *L)
     const Vehicle *v = vrsh_checkvehicle(L, 1);
     o.y0 = initial_state(L, 3, v);                  /* stack: t, r, opts, y0 (or nil) */
     SimResult *res = vrsh_sim_newresult(L, 1, 2);   /* stack: t, r, opts, y0, result */
+    RunProgress pr = { L, 0.0, LUA_NOREF, 0, 0 };
+    o.progress = run_progress;
+    o.progress_ctx = &pr;
     char err[300];
     int st = sim_run(v, r, &o, res, err, sizeof err);
+    if (pr.bar != LUA_NOREF) {                      /* the bar, or the message of its failure */
+        lua_rawgeti(L, LUA_REGISTRYINDEX, pr.bar);
+        luaL_unref(L, LUA_REGISTRYINDEX, pr.bar);
+        if (pr.failed) return lua_error(L);
+        lua_pushcfunction(L, call_bar);
+        lua_insert(L, -2);
+        lua_pcall(L, 1, 0, 0);                      /* finish; a failure here changes nothing */
+        lua_settop(L, 5);
+    }
     if (st == SIM_EINTR) return luaL_error(L, "interrupted");
     if (st != SIM_OK) return luaL_error(L, "simulate: %s", err);
     vrsh_sim_account(L, res);
@@ -360,6 +550,32 @@ static void push_suspension(lua_State *L, const SimResult *res)
     make_readonly(L, "res.suspension", susp_cols);
 }
 
+static const char *const point_cols[] = { "name", "body", "x", "y", "rms", "aw", "peak", "vdv", NULL };
+
+/* the ride comfort of each point (l_sim.c's options 'points') */
+static void push_points(lua_State *L, const SimResult *res)
+{
+    char path[48];
+    lua_createtable(L, res->npoint, 0);
+    for (int p = 0; p < res->npoint; p++) {
+        const SimPoint *pt = &res->point[p];
+        const PointStats *ps = &res->pstat[p];
+        lua_createtable(L, 0, 8);
+        lua_pushstring(L, pt->name); lua_setfield(L, -2, "name");
+        lua_pushstring(L, pt->body); lua_setfield(L, -2, "body");
+        setnum(L, "x", pt->x);
+        setnum(L, "y", pt->y);
+        setnum(L, "rms", ps->rms);
+        setnum(L, "aw", ps->aw);
+        setnum(L, "peak", ps->peak);
+        setnum(L, "vdv", ps->vdv);
+        snprintf(path, sizeof path, "res.points[%d]", p + 1);
+        make_readonly(L, path, NULL);
+        lua_rawseti(L, -2, p + 1);
+    }
+    make_readonly(L, "res.points", point_cols);
+}
+
 static int r_csv(lua_State *L);
 static int r_series(lua_State *L);
 static int r_columns(lua_State *L);
@@ -370,7 +586,7 @@ static const luaL_Reg meth[] = {
 static const char *const fields[] = {
     "wheels", "axles", "suspension", "speed", "duration", "distance", "warmup", "samples",
     "t_first", "t_last", "method", "dt", "rtol", "atol", "out_dt", "steps", "rhs_calls", "recorded",
-    "record_bytes", "truck", "road", NULL
+    "record_bytes", "record_every", "cover", "points", "truck", "road", NULL
 };
 enum { NFIELDS = sizeof fields / sizeof fields[0] - 1, NMETH = sizeof meth / sizeof meth[0] - 1 };
 
@@ -388,6 +604,7 @@ static int r_index(lua_State *L)
     if (strcmp(k, "wheels") == 0) push_wheels(L, res);
     else if (strcmp(k, "axles") == 0) push_axles(L, res);
     else if (strcmp(k, "suspension") == 0) push_suspension(L, res);
+    else if (strcmp(k, "points") == 0) push_points(L, res);
     else {
         if (strcmp(k, "speed") == 0) lua_pushnumber(L, res->speed * 3.6);
         else if (strcmp(k, "duration") == 0) lua_pushnumber(L, res->duration);
@@ -407,6 +624,11 @@ static int r_index(lua_State *L)
         else if (strcmp(k, "rhs_calls") == 0) lua_pushinteger(L, res->nrhs);
         else if (strcmp(k, "recorded") == 0) lua_pushinteger(L, (lua_Integer)res->rec.n);
         else if (strcmp(k, "record_bytes") == 0) lua_pushinteger(L, (lua_Integer)record_bytes(res));
+        else if (strcmp(k, "record_every") == 0) {
+            if (res->rec.n == 0) lua_pushnil(L);
+            else lua_pushnumber(L, res->out_dt * (double)res->rec_stride);
+        }
+        else if (strcmp(k, "cover") == 0) lua_pushstring(L, sim_cover_names[res->cover]);
         else {
             char near[120];
             if (names_closest(k, fields, sizeof fields[0], NFIELDS, 3, near, sizeof near) ||
@@ -464,16 +686,17 @@ static int r_tostring(lua_State *L)
     char line[300], f[6][16];
     luaL_buffinit(L, &b);
     if (res->method == SIM_RK4)
-        snprintf(line, sizeof line, "result: %g km/h, %.6g s (%.6g m), warm-up %.4g s, %zu samples, rk4 dt %g s\n",
-                 res->speed * 3.6, res->duration, res->distance, res->warmup, res->samples, res->dt);
+        snprintf(line, sizeof line, "result: %g km/h, %.6g s (%.6g m), cover %s, warm-up %.4g s, %zu samples, "
+                 "rk4 dt %g s\n", res->speed * 3.6, res->duration, res->distance, sim_cover_names[res->cover],
+                 res->warmup, res->samples, res->dt);
     else
-        snprintf(line, sizeof line, "result: %g km/h, %.6g s (%.6g m), warm-up %.4g s, %zu samples, %s rtol %g\n",
-                 res->speed * 3.6, res->duration, res->distance, res->warmup, res->samples,
-                 sim_method_names[res->method], res->rtol);
+        snprintf(line, sizeof line, "result: %g km/h, %.6g s (%.6g m), cover %s, warm-up %.4g s, %zu samples, "
+                 "%s rtol %g\n", res->speed * 3.6, res->duration, res->distance, sim_cover_names[res->cover],
+                 res->warmup, res->samples, sim_method_names[res->method], res->rtol);
     luaL_addstring(&b, line);
     if (res->rec.n > 0)
-        snprintf(line, sizeof line, "record: %zu rows x %d columns, %s\n", res->rec.n, res->rec.ncol,
-                 fmtbytes(f[0], sizeof f[0], record_bytes(res)));
+        snprintf(line, sizeof line, "record: %zu rows x %d columns every %g s, %s\n", res->rec.n, res->rec.ncol,
+                 res->out_dt * (double)res->rec_stride, fmtbytes(f[0], sizeof f[0], record_bytes(res)));
     else snprintf(line, sizeof line, "record: none (record = false)\n");
     luaL_addstring(&b, line);
     luaL_addstring(&b, "axle   Fs/kN     DLC   kdmin   kdmax  kdmax_peak      nu  liftoff");
@@ -482,6 +705,13 @@ static int r_tostring(lua_State *L)
         snprintf(line, sizeof line, "\n%4d %7.2f %7s %7s %7s %11s %7s %8s", a + 1, s->Fs / 1000,
                  fmt4(f[0], 16, s->dlc), fmt4(f[1], 16, s->kdmin), fmt4(f[2], 16, s->kdmax),
                  fmt4(f[3], 16, s->kdmax_peak), fmt4(f[4], 16, s->nu), fmt4(f[5], 16, s->liftoff));
+        luaL_addstring(&b, line);
+    }
+    for (int p = 0; p < res->npoint; p++) {
+        const PointStats *ps = &res->pstat[p];
+        snprintf(line, sizeof line, "\npoint %s (%s, x %g m, y %g m): aw %.3g m/s^2 (ISO 2631-1 Wk), rms %.3g m/s^2, "
+                 "peak %.3g m/s^2, vdv %.3g m/s^1.75", res->point[p].name, res->point[p].body, res->point[p].x,
+                 res->point[p].y, ps->aw, ps->rms, ps->peak, ps->vdv);
         luaL_addstring(&b, line);
     }
     luaL_pushresult(&b);
@@ -500,13 +730,13 @@ static const SimResult *checkrecord(lua_State *L, const char *fn)
 
 static int r_columns(lua_State *L)
 {
-    const Vehicle *v = checkresult(L, 1)->res.veh;
-    if (!v) { lua_newtable(L); return 1; }
-    int nc = vehicle_ncol(v);
+    const SimResult *res = &checkresult(L, 1)->res;
+    if (!res->veh) { lua_newtable(L); return 1; }
+    int nc = sim_ncol(res);
     char buf[2 * VEH_NAMELEN];
     lua_createtable(L, nc, 0);
     for (int c = 0; c < nc; c++) {
-        lua_pushstring(L, vehicle_column(v, c, buf, sizeof buf));
+        lua_pushstring(L, sim_column(res, c, buf, sizeof buf));
         lua_rawseti(L, -2, c + 1);
     }
     return 1;
@@ -517,13 +747,13 @@ static int r_series(lua_State *L)
 {
     const SimResult *res = checkrecord(L, "result:series");
     const char *name = luaL_checkstring(L, 2);
-    const Vehicle *v = res->veh;
-    int c = vehicle_column_index(v, name);
+    int c = sim_column_index(res, name);
     if (c < 0) {
-        char near[120], names[VEH_MAXTYRE + VEH_MAXLINK + VEH_MAXDOF + 1][2 * VEH_NAMELEN];
-        const char *ptr[VEH_MAXTYRE + VEH_MAXLINK + VEH_MAXDOF + 1];
-        int nc = vehicle_ncol(v);
-        for (int i = 0; i < nc; i++) ptr[i] = vehicle_column(v, i, names[i], sizeof names[i]);
+        enum { MAXCOL = VEH_MAXTYRE + VEH_MAXLINK + VEH_MAXDOF + SIM_MAXPOINT + 1 };
+        char near[120], names[MAXCOL][2 * VEH_NAMELEN];
+        const char *ptr[MAXCOL];
+        int nc = sim_ncol(res);
+        for (int i = 0; i < nc; i++) ptr[i] = sim_column(res, i, names[i], sizeof names[i]);
         if (names_closest(name, ptr, sizeof ptr[0], nc, 3, near, sizeof near))
             return luaL_error(L, "result:series: unknown column '%s' (did you mean %s?)", name, near);
         return luaL_error(L, "result:series: unknown column '%s' (see res:columns())", name);
@@ -532,6 +762,7 @@ static int r_series(lua_State *L)
     if (n > (size_t)0x7fffffff) return luaL_error(L, "result:series: record too long for a table");
     lua_createtable(L, (int)n, 0);
     for (size_t i = 0; i < n; i++) {
+        if ((i & 0xffff) == 0xffff && vrsh_interrupted()) return luaL_error(L, "interrupted");
         lua_pushnumber(L, sim_record_get(&res->rec, i, c));
         lua_rawseti(L, -2, (lua_Integer)i + 1);
     }
@@ -559,7 +790,7 @@ static int r_csv(lua_State *L)
     }
     const int ncol = res->rec.ncol;
     char cname[2 * VEH_NAMELEN];
-    for (int c = 0; c < ncol; c++) fprintf(f, "%s%s", c ? "," : "", vehicle_column(res->veh, c, cname, sizeof cname));
+    for (int c = 0; c < ncol; c++) fprintf(f, "%s%s", c ? "," : "", sim_column(res, c, cname, sizeof cname));
     fputc('\n', f);
     for (size_t i = 0; i < res->rec.n; i++) {
         /* an hour's record takes ~17 s to write: Ctrl-C must reach it */

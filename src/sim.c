@@ -24,6 +24,8 @@
 #define MAX_WORK 1e9        /* samples per run */
 
 const char *const sim_method_names[SIM_NMETHODS] = { "rk4", "rkf45", "rkck", "rk8pd" };
+const char *const sim_cover_names[3] = { "auto", "road", "event" };
+#define PROGRESS_EVERY 1000 /* steps between progress calls */
 
 void sim_options_default(SimOptions *o)
 {
@@ -37,6 +39,11 @@ void sim_options_default(SimOptions *o)
     o->unchecked_dt = 0;
     o->y0 = NULL;
     o->on_sample = NULL;
+    o->record_every = NAN;
+    o->cover = SIM_COVER_AUTO;
+    o->npoint = 0;
+    o->progress = NULL;
+    o->progress_ctx = NULL;
     o->sample_ctx = NULL;
     o->record = 1;
 }
@@ -53,6 +60,14 @@ void sim_result_free(SimResult *res)
 }
 
 /* per-run working state: everything the loop touches, on the caller's stack */
+/* a point's vertical acceleration: sum of coef * (second derivative of dof) */
+typedef struct PointRow {
+    int n, dof[3];
+    double coef[3];
+    double sa2, sw2, sw4, peak;   /* sums of a^2, aw^2, aw^4; max |a| */
+    WkFilter wk;
+} PointRow;
+
 typedef struct Run {
     const Model *m;
     int n, ntyre, nsusp;       /* state size, tyres, suspension links */
@@ -63,9 +78,15 @@ typedef struct Run {
     const double *y0;          /* initial state, or NULL: at rest */
     void (*on_sample)(void *ctx, double t, const double *FT, const double *D, const double *y);
     void *sample_ctx;
+    size_t stride, nsamp;      /* samples per recorded row; samples taken */
+    int npoint;
+    PointRow pt[SIM_MAXPOINT];
+    const SimOptions *o;       /* for the progress callback */
+    const SimResult *res;
 } Run;
 
-static int record_row(SimRecord *r, const Run *run, double t, const double *FT, const double *D, const double *y)
+static int record_row(SimRecord *r, const Run *run, double t, const double *FT, const double *D, const double *y,
+                      const double *acc)
 {
     size_t ncol = (size_t)r->ncol;
     if (r->n == r->nchunks * r->chunk_rows) {
@@ -92,16 +113,42 @@ static int record_row(SimRecord *r, const Run *run, double t, const double *FT, 
     memcpy(row + 1, FT, (size_t)run->ntyre * sizeof(double));
     memcpy(row + 1 + run->ntyre, D, (size_t)run->nsusp * sizeof(double));
     memcpy(row + 1 + run->ntyre + run->nsusp, y, (size_t)(run->n / 2) * sizeof(double));
+    if (run->npoint) memcpy(row + 1 + run->ntyre + run->nsusp + run->n / 2, acc, (size_t)run->npoint * sizeof(double));
     r->n++;
     return 0;
 }
 
-static int take_sample(Run *run, double t, const double *FT, const double *D, const double *y)
+/* one sample: y the state, dy its derivative (the accelerations are its
+ * second half) */
+static int take_sample(Run *run, double t, const double *FT, const double *D, const double *y, const double *dy)
 {
+    double acc[SIM_MAXPOINT];
+    const double *ddq = dy + run->n / 2;
     metrics_add(&run->met, FT, D);
     if (run->on_sample) run->on_sample(run->sample_ctx, t, FT, D, y);
-    if (run->record && record_row(run->rec, run, t, FT, D, y) != 0) return SIM_ENOMEM;
+    for (int p = 0; p < run->npoint; p++) {
+        PointRow *pr = &run->pt[p];
+        double a = 0.0;
+        for (int k = 0; k < pr->n; k++) a += pr->coef[k] * ddq[pr->dof[k]];
+        double aw = comfort_wk_step(&pr->wk, a), aw2 = aw * aw;
+        pr->sa2 += a * a;
+        pr->sw2 += aw2;
+        pr->sw4 += aw2 * aw2;
+        if (fabs(a) > pr->peak) pr->peak = fabs(a);
+        acc[p] = a;
+    }
+    if (run->record && run->nsamp % run->stride == 0 && record_row(run->rec, run, t, FT, D, y, acc) != 0)
+        return SIM_ENOMEM;
+    run->nsamp++;
     return SIM_OK;
+}
+
+/* the progress callback, if any: non-zero stops the run */
+static int progress(const Run *run, double t, char *err, size_t errlen)
+{
+    if (!run->o->progress || run->o->progress(run->o->progress_ctx, run->res, t) == 0) return SIM_OK;
+    snprintf(err, errlen, "stopped at t = %.6g s", t);
+    return SIM_EINTR;
 }
 
 /* first bad coordinate of y, or -1 */
@@ -175,13 +222,13 @@ static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, Sim
         /* samples in [t, t + dt): on the grid point, or by a partial step */
         while (j <= j1 && ts < t + dt - eps) {
             int st;
-            if (ts <= t + eps) st = take_sample(run, ts, FT, D, y);
+            if (ts <= t + eps) st = take_sample(run, ts, FT, D, y, k1);
             else {
                 double ya[VEH_MAXSTATE], dya[VEH_MAXSTATE], FTa[VEH_MAXTYRE], Da[VEH_MAXLINK];
                 rk4_step(run, t, ts - t, y, k1, ya);
                 model_rhs(m, ts, ya, dya, FTa, Da);
                 run->nrhs++;
-                st = take_sample(run, ts, FTa, Da, ya);
+                st = take_sample(run, ts, FTa, Da, ya, dya);
             }
             if (st != SIM_OK) { snprintf(err, errlen, "out of memory for the record"); return st; }
             j++;
@@ -206,6 +253,7 @@ static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, Sim
             snprintf(err, errlen, "interrupted at t = %.6g s", t);
             return SIM_EINTR;
         }
+        if (k % PROGRESS_EVERY == 0 && progress(run, t, err, errlen) != SIM_OK) return SIM_EINTR;
     }
     return SIM_OK;
 }
@@ -258,10 +306,11 @@ static int run_adaptive(Run *run, int method, double h, double rtol, double atol
                 st = SIM_EINTR;
                 goto done;
             }
+            if (res->steps % PROGRESS_EVERY == 0 && (st = progress(run, t, err, errlen)) != SIM_OK) goto done;
         }
         model_rhs(run->m, ts, y, dy, FT, D);
         run->nrhs++;
-        if (take_sample(run, ts, FT, D, y) != SIM_OK) {
+        if (take_sample(run, ts, FT, D, y, dy) != SIM_OK) {
             snprintf(err, errlen, "out of memory for the record");
             st = SIM_ENOMEM;
             goto done;
@@ -272,6 +321,108 @@ done:
     if (c) gsl_odeiv2_control_free(c);
     if (s) gsl_odeiv2_step_free(s);
     return st;
+}
+
+/* flat (0 on both tracks) over the first SIM_EVENT_LEAD metres and not
+ * flat everywhere: an event (a bump, a pothole, a step), where a run needs
+ * no warm-up */
+static int flat_lead(const Road *r)
+{
+    size_t i = 0;
+    for (; i < r->n && (double)i * r->dx <= SIM_EVENT_LEAD; i++)
+        if (r->h[0][i] != 0.0 || r->h[1][i] != 0.0) return 0;
+    for (; i < r->n; i++)
+        if (r->h[0][i] != 0.0 || r->h[1][i] != 0.0) return 1;
+    return 0;
+}
+
+/* the points of o, resolved on vehicle v into res->point and their rows */
+static int resolve_points(const Vehicle *v, const SimOptions *o, SimResult *res, PointRow *pt, double fs,
+                          char *err, size_t errlen)
+{
+    if (o->npoint < 0 || o->npoint > SIM_MAXPOINT) {
+        snprintf(err, errlen, "option 'points' must have at most %d points (got %d)", SIM_MAXPOINT, o->npoint);
+        return -1;
+    }
+    /* the seat body: the one the front-most tyre's body hangs from (the
+     * upper body of its first link), or that body itself */
+    int front = 0;
+    for (int t = 1; t < v->ntyre; t++) if (v->desc.tyre[t].x < v->desc.tyre[front].x) front = t;
+    int tb = 0;
+    for (int b = 0; b < v->desc.nbody; b++) if (strcmp(v->desc.body[b].name, v->desc.tyre[front].body) == 0) tb = b;
+    int seat = tb;
+    for (int l = 0; l < v->desc.nlink; l++)
+        if (strcmp(v->desc.link[l].lower, v->desc.body[tb].name) == 0) {
+            for (int b = 0; b < v->desc.nbody; b++)
+                if (strcmp(v->desc.body[b].name, v->desc.link[l].upper) == 0) seat = b;
+            break;
+        }
+    res->npoint = o->npoint;
+    for (int p = 0; p < o->npoint; p++) {
+        const SimPoint *in = &o->point[p];
+        SimPoint *out = &res->point[p];
+        *out = *in;
+        if (!in->name[0]) { snprintf(err, errlen, "option 'points'[%d] needs a name", p + 1); return -1; }
+        for (int q = 0; q < p; q++)
+            if (strcmp(o->point[q].name, in->name) == 0) {
+                snprintf(err, errlen, "option 'points'[%d]: the name '%s' is taken by point %d", p + 1, in->name, q + 1);
+                return -1;
+            }
+        int b = seat;
+        if (in->body[0]) {
+            b = -1;
+            for (int k = 0; k < v->desc.nbody; k++) if (strcmp(v->desc.body[k].name, in->body) == 0) b = k;
+            if (b < 0) {
+                char names[200] = "";
+                for (int k = 0; k < v->desc.nbody && strlen(names) + VEH_NAMELEN + 3 < sizeof names; k++)
+                    snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", k ? ", " : "", v->desc.body[k].name);
+                snprintf(err, errlen, "option 'points'[%d] ('%s'): no body '%s' (bodies: %s)", p + 1, in->name, in->body, names);
+                return -1;
+            }
+        }
+        snprintf(out->body, sizeof out->body, "%s", v->desc.body[b].name);
+        out->x = isnan(in->x) ? v->desc.tyre[front].x : in->x;
+        out->y = isnan(in->y) ? 0.0 : in->y;
+        if (!isfinite(out->x) || !isfinite(out->y)) {
+            snprintf(err, errlen, "option 'points'[%d] ('%s'): x and y must be finite numbers (m)", p + 1, in->name);
+            return -1;
+        }
+        /* w = z + (X_B - x) theta + y phi (vrsh-model(7), FRAME AND KINEMATICS) */
+        double c[3] = { 1.0, v->desc.body[b].x - out->x, out->y };
+        PointRow *pr = &pt[p];
+        memset(pr, 0, sizeof *pr);
+        for (int k = 0; k < 3; k++) {
+            int i = v->body_dof[b][k];
+            if (i < 0 || c[k] == 0.0) continue;
+            pr->dof[pr->n] = i;
+            pr->coef[pr->n] = c[k];
+            pr->n++;
+        }
+        comfort_wk_init(&pr->wk, fs);
+    }
+    return 0;
+}
+
+int sim_ncol(const SimResult *res)
+{
+    return res->veh ? vehicle_ncol(res->veh) + res->npoint : 0;
+}
+
+const char *sim_column(const SimResult *res, int col, char *buf, size_t len)
+{
+    int nv = vehicle_ncol(res->veh);
+    if (col < nv) return vehicle_column(res->veh, col, buf, len);
+    snprintf(buf, len, "A%s", res->point[col - nv].name);
+    return buf;
+}
+
+int sim_column_index(const SimResult *res, const char *name)
+{
+    char buf[VEH_NAMELEN * 2];
+    int nc = sim_ncol(res);
+    for (int c = 0; c < nc; c++)
+        if (strcmp(sim_column(res, c, buf, sizeof buf), name) == 0) return c;
+    return -1;
 }
 
 static int invalid(char *err, size_t errlen, const char *opt, const char *rule, double got)
@@ -318,18 +469,33 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
         if (!(o->distance > 0.0) || !isfinite(o->distance))
             return invalid(err, errlen, "distance", "> 0 m", o->distance);
         tend = o->distance / v;
-    } else if (r) {
-        tend = road_length(r) / v;
     } else {
-        snprintf(err, errlen, "a flat run needs option 'duration' or 'distance'");
+        tend = NAN;                           /* by what the run covers, below */
+    }
+    if (o->cover < SIM_COVER_AUTO || o->cover > SIM_COVER_EVENT) {
+        snprintf(err, errlen, "unknown cover %d", o->cover);
         return SIM_EINVAL;
     }
-    double warm = isnan(o->warmup) ? d5 / v + 2.0 : o->warmup;
+    int cover = o->cover != SIM_COVER_AUTO ? o->cover : r && flat_lead(r) ? SIM_COVER_EVENT : SIM_COVER_ROAD;
+    if (isnan(o->duration) && isnan(o->distance)) {
+        if (!r) {
+            snprintf(err, errlen, "a flat run needs option 'duration' or 'distance'");
+            return SIM_EINVAL;
+        }
+        /* road: the front-most tyre reaches the road's end; event: the
+         * rear-most tyre does, and 2 s more let every axle settle */
+        tend = cover == SIM_COVER_EVENT ? (road_length(r) + d5) / v + 2.0 : road_length(r) / v;
+    }
+    double warm = !isnan(o->warmup) ? o->warmup : cover == SIM_COVER_EVENT ? 0.0 : d5 / v + 2.0;
     if (!(warm >= 0.0) || !isfinite(warm)) return invalid(err, errlen, "warmup", ">= 0 s", warm);
     if (warm >= tend) {
-        /* the speed as the user gave it (km/h), not the core's m/s */
-        snprintf(err, errlen, "the warm-up (%g s) is not shorter than the run (%g s = %g m at %g km/h)",
-                 warm, tend, tend * v, v * 3.6);
+        /* the speed as the user gave it (km/h), not the core's m/s; and
+         * what to set */
+        snprintf(err, errlen, "the warm-up (%g s) is not shorter than the run (%g s = %g m at %g km/h)%s: "
+                 "set a shorter 'warmup', a longer 'duration' or 'distance' (or road)%s",
+                 warm, tend, tend * v, v * 3.6, isnan(o->warmup) ? " (the default warm-up: the rear-most tyre 2 s on the road)" : "",
+                 cover == SIM_COVER_EVENT ? "" : ", or cover = \"event\" (from the start until every axle has "
+                 "passed the road's end)");
         return SIM_EINVAL;
     }
     /* a tiny fixed step would run for days (Ctrl-C is the only way out) */
@@ -363,18 +529,47 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
         snprintf(err, errlen, "option 'out_dt' is too small for this run: over 1e9 samples (got %g)", o->out_dt);
         return SIM_EINVAL;
     }
-    int ncol = vehicle_ncol(veh);
-    double need = (jf1 - jf0 + 1) * (double)((size_t)ncol * sizeof(double));
+    /* the record's rows: every stride-th sample */
+    size_t stride = 1;
+    if (!isnan(o->record_every)) {
+        double k = floor(o->record_every / o->out_dt + 0.5);
+        if (!(o->record_every > 0.0) || !isfinite(o->record_every) || k < 1
+            || fabs(k * o->out_dt - o->record_every) > 1e-9 * o->record_every) {
+            snprintf(err, errlen, "option 'record.every' must be a multiple of out_dt (%g s) (got %g)",
+                     o->out_dt, o->record_every);
+            return SIM_EINVAL;
+        }
+        stride = (size_t)k;
+    }
+    Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0, o->y0,
+                o->on_sample, o->sample_ctx, stride, 0, 0, { { 0 } }, o, res };
+    if (resolve_points(veh, o, res, run.pt, 1.0 / o->out_dt, err, errlen) != 0) return SIM_EINVAL;
+    run.npoint = res->npoint;
+    int ncol = vehicle_ncol(veh) + res->npoint;
+    double rows = floor((jf1 - jf0) / (double)stride) + 1;
+    double need = rows * (double)((size_t)ncol * sizeof(double));
     double mem = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
     if (o->record && mem > 0 && need > 0.5 * mem) {
-        snprintf(err, errlen, "the record would need %.3g GB (%.0f samples), more than half of the "
-                 "memory (%.3g GB): use record = false or a larger out_dt", need / 1e9, jf1 - jf0 + 1, mem / 1e9);
+        snprintf(err, errlen, "the record would need %.3g GB (%.0f rows), more than half of the "
+                 "memory (%.3g GB): use record = false, record = {every = ...} or a larger out_dt",
+                 need / 1e9, rows, mem / 1e9);
         return SIM_EINVAL;
     }
     size_t j0 = (size_t)jf0, j1 = (size_t)jf1;
-
-    Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0, o->y0,
-                o->on_sample, o->sample_ctx };
+    /* the plan, for the progress callback */
+    res->veh = veh;
+    res->out_dt = o->out_dt;
+    res->cover = cover;
+    res->rec_stride = stride;
+    res->rec_bytes = o->record ? need : 0.0;
+    res->speed = v;
+    res->warmup = warm;
+    res->duration = tend;
+    res->distance = v * tend;
+    if (o->progress && o->progress(o->progress_ctx, res, 0.0) != 0) {
+        snprintf(err, errlen, "stopped at t = 0 s");
+        return SIM_EINTR;
+    }
     res->rec.ncol = ncol;
     res->rec.chunk_rows = SIM_CHUNK_BYTES / ((size_t)ncol * sizeof(double));
     res->veh = veh;
@@ -396,6 +591,14 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
         : run_adaptive(&run, o->method, dt, o->rtol, o->atol, o->out_dt, j0, j1, res, err, errlen);
     if (st == SIM_OK) {
         metrics_result(&run.met, res->wheel, res->axle, res->susp);
+        for (int p = 0; p < res->npoint; p++) {
+            const PointRow *pr = &run.pt[p];
+            double n = (double)run.nsamp;
+            res->pstat[p].rms = n > 0 ? sqrt(pr->sa2 / n) : NAN;
+            res->pstat[p].aw = n > 0 ? sqrt(pr->sw2 / n) : NAN;
+            res->pstat[p].peak = n > 0 ? pr->peak : NAN;
+            res->pstat[p].vdv = n > 0 ? pow(pr->sw4 * o->out_dt, 0.25) : NAN;
+        }
         res->speed = v;
         res->warmup = warm;
         res->duration = tend;

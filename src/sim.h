@@ -5,6 +5,7 @@
 #ifndef VRSH_SIM_H
 #define VRSH_SIM_H
 #include <stddef.h>
+#include "comfort.h"
 #include "metrics.h"
 #include "model.h"
 #include "road.h"
@@ -23,6 +24,28 @@ enum {
     SIM_ETOL       /* an adaptive stepper could not meet rtol/atol */
 };
 
+/* What a run covers by default (SimOptions.cover): SIM_COVER_ROAD, the
+ * paper's, from 2 s after the rear-most tyre is on the road to the front-most
+ * tyre at the road's end; SIM_COVER_EVENT, from t = 0 until the rear-most
+ * tyre has passed the road's end and 2 s more (every axle over the event and
+ * settled); SIM_COVER_AUTO: EVENT for a road that is flat (0 on both tracks)
+ * over its first SIM_EVENT_LEAD metres but not everywhere -- a bump, a
+ * pothole -- ROAD otherwise (a random road, a flat one, a flat run). */
+enum { SIM_COVER_AUTO, SIM_COVER_ROAD, SIM_COVER_EVENT };
+extern const char *const sim_cover_names[3];      /* "auto", "road", "event" */
+#define SIM_EVENT_LEAD 1.0
+
+/* A point on a body whose vertical acceleration is recorded and weighted
+ * (ride comfort): body "" is the seat body (the one the front-most tyre's
+ * body hangs from, or that body itself), x NaN the front-most tyre's x,
+ * y NaN 0.  sim_run resolves them into SimResult.point. */
+enum { SIM_MAXPOINT = 8 };
+typedef struct SimPoint {
+    char name[VEH_NAMELEN], body[VEH_NAMELEN];
+    double x, y;
+} SimPoint;
+
+struct SimResult;
 typedef struct SimOptions {
     double speed;      /* m/s, > 0 (required) */
     double warmup;     /* s, NaN: (x_last - x0)/v + 2 s */
@@ -33,6 +56,10 @@ typedef struct SimOptions {
     double rtol, atol; /* adaptive steppers only */
     double out_dt;     /* sample interval for statistics and record, s */
     int record;        /* keep the samples (SimRecord) */
+    double record_every; /* s between recorded rows, a multiple of out_dt; NaN: every sample */
+    int cover;         /* SIM_COVER_*: the default warm-up and end */
+    int npoint;        /* acceleration points (ride comfort) */
+    SimPoint point[SIM_MAXPOINT];
     int unchecked_dt;  /* 1: skip RK4's stability check (tests of the blow-up path only) */
     const double *y0;  /* initial state [q, qdot] (the vehicle's nstate values, deviations from
                         * static equilibrium), NULL: at rest; must live through the run */
@@ -41,15 +68,23 @@ typedef struct SimOptions {
      * compressions, the state), e.g. to bin forces by road position */
     void (*on_sample)(void *ctx, double t, const double *FT, const double *D, const double *y);
     void *sample_ctx;
+    /* progress: when not NULL, called on the running thread once the checks
+     * have passed (t = 0; res holds the plan: duration, warmup, rec_bytes)
+     * and then about every 1000 steps with the simulated time t; a
+     * non-zero return stops the run with SIM_EINTR */
+    int (*progress)(void *ctx, const struct SimResult *res, double t);
+    void *progress_ctx;
 } SimOptions;
 
 /* Defaults: speed NaN (must be set), warmup/duration/distance NaN, rk4,
- * dt NaN, rtol 1e-6, atol 1e-9, out_dt 1e-3, record 1. */
+ * dt NaN, rtol 1e-6, atol 1e-9, out_dt 1e-3, record 1 (every sample), cover
+ * auto, no points, no progress. */
 void sim_options_default(SimOptions *o);
 
-/* The record: one row per sample of ncol = vehicle_ncol() columns (named
- * by vehicle_column): t, the tyre forces (N), the suspension compressions
- * (m), the coordinates (m, rad).  Rows live in chunks of SIM_CHUNK_BYTES
+/* The record: one row per recorded sample of ncol = vehicle_ncol() + npoint
+ * columns (named by sim_column): t, the tyre forces (N), the suspension
+ * compressions (m), the coordinates (m, rad), the points' accelerations
+ * (m/s^2, column "A<point>").  Rows live in chunks of SIM_CHUNK_BYTES
  * (one 2 MiB huge page: chunk_rows rows each) so growth never copies. */
 enum { SIM_CHUNK_BYTES = 2 << 20 };
 typedef struct SimRecord {
@@ -63,6 +98,11 @@ static inline double sim_record_get(const SimRecord *r, size_t row, int col)
 {
     return r->chunk[row / r->chunk_rows][(row % r->chunk_rows) * (size_t)r->ncol + (size_t)col];
 }
+
+/* the ride comfort of one point: r.m.s. of the vertical acceleration, the
+ * Wk-weighted r.m.s. aw (ISO 2631-1), the largest |a| and the vibration
+ * dose value of the weighted signal (m/s^1.75), over the samples */
+typedef struct PointStats { double rms, aw, peak, vdv; } PointStats;
 
 typedef struct SimResult {
     const Vehicle *veh;               /* as run (not owned: the caller keeps it alive) */
@@ -79,8 +119,19 @@ typedef struct SimResult {
     long steps, nrhs;                 /* accepted steps, right-hand-side calls */
     int method;                       /* as run: SIM_RK4 ... */
     double dt, rtol, atol, out_dt;    /* as run (dt: RK4 step or first trial step) */
+    int cover;                        /* SIM_COVER_ROAD or SIM_COVER_EVENT, as run */
+    size_t rec_stride;                /* samples per recorded row (record_every / out_dt) */
+    double rec_bytes;                 /* the record's planned size (set before the run) */
+    int npoint;
+    SimPoint point[SIM_MAXPOINT];     /* resolved: body named, x and y numbers */
+    PointStats pstat[SIM_MAXPOINT];
     SimRecord rec;                    /* empty unless options.record */
 } SimResult;
+
+/* Record column names: vehicle_column, then "A<point>" */
+int sim_ncol(const SimResult *res);
+const char *sim_column(const SimResult *res, int col, char *buf, size_t len);
+int sim_column_index(const SimResult *res, const char *name);   /* -1 when unknown */
 
 /* Run vehicle v on road r (NULL: flat, then duration or distance is needed).
  * res is overwritten; on any status but SIM_OK it holds no record and err

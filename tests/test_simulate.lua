@@ -108,7 +108,7 @@ test("tostring(res): the peak factor, the record's size, rare values not rounded
   end
   check(res.axles[2].kdmax_peak > res.axles[2].kdmax, "this road's peak (%g) should pass Eq. 11 (%g)",
     res.axles[2].kdmax_peak, res.axles[2].kdmax)
-  local mb = tonumber(text:match("record: %d+ rows x 31 columns, ([%d.]+) MB"))
+  local mb = tonumber(text:match("record: %d+ rows x 31 columns every 0%.001 s, ([%d.]+) MB"))
   check(mb and math.abs(mb - res.record_bytes / 1e6) < 0.01 * mb, "record size in\n%s (%d bytes)", text, res.record_bytes)
   check(res.record_bytes >= res.recorded * 31 * 8 and res.record_bytes < res.recorded * 31 * 8 + 2 ^ 21 + 1,
     "record_bytes %d for %d rows", res.record_bytes, res.recorded)
