@@ -235,10 +235,37 @@ local function parse(page, src)
   return sections, entries
 end
 
+-- the terms of a GLOSSARY section: each .TP item, its tag naming one or
+-- more terms ("kd_p05, kd_p95"), its text up to the next item
+local function add_glossary(sec)
+  local lines, i = sec.lines, 1
+  while i <= #lines do
+    if lines[i]:match("^%.TP") and lines[i + 1] then
+      local tagline = lines[i + 1]
+      local ctl, rest = tagline:match("^%.(%a+)%s*(.*)$")
+      local tag = inline(ctl and table.concat(args(rest), ctl:match("^[BIR][BIR]$") and "" or " ") or tagline)
+      local body, j = {}, i + 2
+      while j <= #lines and not lines[j]:match("^%.TP") and not lines[j]:match("^%.PP") do
+        body[#body + 1] = lines[j]; j = j + 1
+      end
+      local term = { tag = tag, lines = body, section = sec, page = sec.page }
+      for w in tag:gmatch("[^,%s]+") do
+        if not index.terms[w] then index.terms[w] = term end
+      end
+      i = j
+    else
+      i = i + 1
+    end
+  end
+end
+
 -- add the sections and entries of one page to the index (the first entry of a name wins)
 local function add_page(name, src)
   local secs, ents = parse(name, src)
-  for _, s in ipairs(secs) do index.sections[#index.sections + 1] = s end
+  for _, s in ipairs(secs) do
+    index.sections[#index.sections + 1] = s
+    if s.title == "GLOSSARY" then add_glossary(s) end
+  end
   for _, e in ipairs(ents) do
     index.entries[#index.entries + 1] = e
     if not index.byname[e.name] then index.byname[e.name] = e end
@@ -247,7 +274,7 @@ end
 
 local function build()
   if index then return index end
-  index = { sections = {}, entries = {}, byname = {} }
+  index = { sections = {}, entries = {}, byname = {}, terms = {} }
   for _, page in ipairs(PAGES) do
     local src = vrsh.embedded(page)
     if src then add_page(page:match("[^/]+$"), src) end
@@ -257,7 +284,7 @@ end
 
 -- for tests: parse a page given as text instead of the embedded ones
 function M.use_pages(texts)
-  index = { sections = {}, entries = {}, byname = {} }
+  index = { sections = {}, entries = {}, byname = {}, terms = {} }
   for i, src in ipairs(texts) do add_page("page" .. i, src) end
 end
 function M.reset() index = nil end
@@ -312,6 +339,64 @@ local function names_of(value)
 end
 M.names_of = names_of
 
+------------------------------------------------------------- parameters --
+
+-- every named vehicle parameter: the paper's truck (truck.parameters) and
+-- each library vehicle (its data file, lua/vehicles/NAME.lua, compiled in):
+-- params[name] = list of {vehicle =, value =, unit =, meaning =, source =, family =}
+local params
+local function parameters()
+  if params then return params end
+  params = {}
+  local function add(name, p)
+    params[name] = params[name] or {}
+    local list = params[name]
+    list[#list + 1] = p
+  end
+  local ok, tp = pcall(function() return truck.parameters() end)
+  if ok and type(tp) == "table" then
+    for _, p in ipairs(tp) do
+      add(p.name, { vehicle = "quynh2011", value = p.value, unit = p.unit, meaning = p.meaning, source = p.source })
+    end
+  end
+  for _, file in ipairs(vrsh.embedded()) do
+    local vname = file:match("^lua/vehicles/([%w_]+)%.lua$")
+    if vname then
+      local chunk = load(vrsh.embedded(file), "=" .. file, "t", {})   -- data only: no globals
+      local okd, d = pcall(chunk or error)
+      if okd and type(d) == "table" and type(d.params) == "table" then
+        local fam = {}
+        for f, members in pairs(d.families or {}) do
+          for _, m in ipairs(members) do fam[m] = f end
+        end
+        for _, p in ipairs(d.params) do
+          add(p[1], { vehicle = vname, value = p[2], unit = p[3], meaning = p[4], source = p[5], family = fam[p[1]] })
+        end
+      end
+    end
+  end
+  return params
+end
+
+local function show_parameter(name, list)
+  local out = { name .. "    (vehicle parameter; t." .. name .. " reads it, t." .. name .. " = v sets it)" }
+  table.sort(list, function(a, b)
+    if (a.vehicle == "quynh2011") ~= (b.vehicle == "quynh2011") then return a.vehicle == "quynh2011" end
+    return a.vehicle < b.vehicle
+  end)
+  for _, p in ipairs(list) do
+    local v = type(p.value) == "number" and string.format("%.6g", p.value) or tostring(p.value)
+    local unit = (p.unit and p.unit ~= "-" and p.unit ~= "") and (" " .. p.unit) or ""
+    local who = p.vehicle == "quynh2011" and "the paper's truck (truck.new())" or ('truck.new("' .. p.vehicle .. '")')
+    local line = string.format("%s: %s%s, %s", who, v, unit, p.meaning or "")
+    if p.family then line = line .. "; family " .. p.family .. " (t:scale{" .. p.family .. " = f})" end
+    if p.source and p.source ~= "" then line = line .. "; source: " .. p.source end
+    local body = render({ line }, 4)
+    out[#out + 1] = table.concat(body, "\n")
+  end
+  return table.concat(out, "\n")
+end
+
 --------------------------------------------------------------- the lookups --
 
 local function heading(s) return s .. "\n" .. string.rep("-", utf8.len(s) or #s) end
@@ -319,6 +404,11 @@ local function heading(s) return s .. "\n" .. string.rep("-", utf8.len(s) or #s)
 local function show_entry(e)
   local body = render(e.lines, 4)
   return e.title .. "    (" .. e.section.title:lower() .. ", " .. e.page .. ")\n" .. table.concat(body, "\n")
+end
+
+local function show_term(t)
+  local body = render(t.lines, 4)
+  return t.tag .. "    (glossary, " .. t.page .. ")\n" .. table.concat(body, "\n")
 end
 
 local function columns(names, indent)
@@ -331,10 +421,38 @@ local function columns(names, indent)
   return table.concat(out, "\n")
 end
 
+-- whole titles, separated by commas, filling lines
+local function titles(list, indent)
+  local out, line = {}, string.rep(" ", indent)
+  for i, t in ipairs(list) do
+    local item = t .. (i < #list and "," or "")
+    if #line + #item + 1 > WIDTH and #line > indent then out[#out + 1] = line; line = string.rep(" ", indent) end
+    line = line .. (#line > indent and " " or "") .. item
+  end
+  if #line > indent then out[#out + 1] = line end
+  return table.concat(out, "\n")
+end
+
 local function show_section(s)
   local parts = { heading(s.title .. "  (" .. s.page .. ")") }
-  local body = render(s.lines, 2)
+  local lines = s.lines
+  if s.title == "GLOSSARY" then                    -- the introduction; the terms are listed below
+    lines = {}
+    for _, l in ipairs(s.lines) do if l:match("^%.TP") then break end lines[#lines + 1] = l end
+  end
+  local body = render(lines, 2)
   if #body > 0 then parts[#parts + 1] = table.concat(body, "\n") end
+  if s.title == "GLOSSARY" then
+    local tags, seen = {}, {}
+    for _, t in pairs(build().terms) do if not seen[t] then seen[t] = true; tags[#tags + 1] = t.tag end end
+    table.sort(tags, function(a, b) return a:lower() < b:lower() end)
+    parts[#parts + 1] = "Terms (help \"term\"):\n" .. titles(tags, 2)
+  end
+  if s.subsections then
+    local names = {}
+    for _, e in ipairs(s.subsections) do names[#names + 1] = e.title end
+    parts[#parts + 1] = "Topics (help \"title\", or any word of it):\n" .. titles(names, 2)
+  end
   if #s.entries > 0 then
     local names = {}
     for _, e in ipairs(s.entries) do names[#names + 1] = e.name end
@@ -355,8 +473,8 @@ local function topics()
       parts[#parts + 1] = s.title .. "\n" .. columns(names, 2)
     elseif s.subsections then
       local names = {}
-      for _, e in ipairs(s.subsections) do names[#names + 1] = e.name:match("^%S+") end
-      parts[#parts + 1] = s.title .. " (help \"topic\")\n" .. columns(names, 2)
+      for _, e in ipairs(s.subsections) do names[#names + 1] = e.title end
+      parts[#parts + 1] = s.title .. " (help \"title\", or any word of it)\n" .. titles(names, 2)
     elseif #s.lines > 0 and s.title ~= "NAME" and s.title ~= "SEE ALSO" and not seen[s.title] then
       others[#others + 1] = s.title:lower()
       seen[s.title] = true
@@ -389,8 +507,13 @@ local function suggestions(topic)
     local name = s.title:lower()
     maybe(name, name)
     for w in name:gmatch("%w+") do if #w > 3 then maybe(name, w) end end
-    for _, sub in ipairs(s.subsections or {}) do maybe(sub.name, sub.name) end
+    for _, sub in ipairs(s.subsections or {}) do
+      maybe(sub.title, sub.name)
+      for w in sub.name:gmatch("%w+") do if #w > 3 then maybe(sub.title, w) end end
+    end
   end
+  for name in pairs(idx.terms) do maybe(name, name:lower()) end
+  for name in pairs(parameters()) do if #name > 1 then maybe(name, name:lower()) end end
   table.sort(scored, function(a, b) if a[2] ~= b[2] then return a[2] < b[2] end return a[1] < b[1] end)
   local out, seen = {}, {}
   for _, s in ipairs(scored) do
@@ -414,6 +537,29 @@ local function lookup(topic)
   -- "truck.scale" for "truck:scale" and the other way round
   local alt = topic:find(":", 1, true) and topic:gsub(":", ".") or topic:gsub("%.([^.]*)$", ":%1")
   if idx.byname[alt] then return show_entry(idx.byname[alt]) end
+  -- a glossary term or a vehicle parameter, with what else has the name
+  local term, par, pname = idx.terms[topic], parameters()[topic], topic
+  if not term and not par then                     -- the same names in any case ("DLC", "kt2")
+    local lt = topic:lower()
+    for name, tm in pairs(idx.terms) do if name:lower() == lt then term = tm end end
+    for name, list in pairs(parameters()) do if name:lower() == lt then par, pname = list, name end end
+  end
+  if term or par then
+    local parts, also = {}, {}
+    if term then parts[#parts + 1] = show_term(term) end
+    if par then parts[#parts + 1] = show_parameter(pname, par) end
+    local t = topic:lower()
+    for _, en in ipairs(idx.entries) do
+      if (en.name:match("[^.:]+$") or ""):lower() == t then also[#also + 1] = en.name end
+    end
+    for _, s in ipairs(idx.sections) do
+      for _, sub in ipairs(s.subsections or {}) do
+        for w in sub.name:gmatch("%w+") do if w == t then also[#also + 1] = sub.title; break end end
+      end
+    end
+    if #also > 0 then parts[#parts + 1] = "See also:\n" .. titles(also, 2) end
+    return table.concat(parts, "\n\n")
+  end
   -- a unique last name: "scale" for truck:scale
   local hits = {}
   for _, en in ipairs(idx.entries) do
@@ -426,14 +572,15 @@ local function lookup(topic)
     for _, h in ipairs(hits) do names[#names + 1] = h.name end
     return "'" .. topic .. "' is ambiguous; one of:\n" .. columns(names, 2)
   end
-  -- a section, by its title or any word of it ("session", "trucks", "truck")
+  -- a section or subsection by its whole title, then a section by any word
+  -- of its title ("session", "trucks", "truck")
   local t = topic:lower()
   for _, s in ipairs(idx.sections) do
     if s.title:lower() == t then return show_section(s) end
   end
   for _, s in ipairs(idx.sections) do
     for _, sub in ipairs(s.subsections or {}) do
-      if sub.name == t or sub.name:match("^%S+") == t then return show_entry(sub) end
+      if sub.name == t then return show_entry(sub) end
     end
   end
   for _, s in ipairs(idx.sections) do
@@ -441,6 +588,27 @@ local function lookup(topic)
       if w == t or w == t .. "s" then return show_section(s) end
     end
   end
+  -- a glossary term or a vehicle parameter by its name, and subsections by
+  -- a prefix of the title or of any word of it ("multiplier" finds "A
+  -- multiplier sweep", "safe" "A safe-speed search"): one candidate is
+  -- shown, several listed
+  local subs = {}
+  for _, s in ipairs(idx.sections) do
+    for _, sub in ipairs(s.subsections or {}) do
+      -- (a prefix of one or two letters matches whole words only: "a")
+      local n = #t >= 3 and #t or -1
+      local hit = n > 0 and sub.name:sub(1, n) == t
+      for w in sub.name:gmatch("%w+") do hit = hit or (n > 0 and w:sub(1, n) == t) or w == t end
+      if hit then subs[#subs + 1] = sub end
+    end
+  end
+  if #subs == 1 then return show_entry(subs[1]) end
+  if #subs > 0 then
+    local names = {}
+    for _, sub in ipairs(subs) do names[#names + 1] = sub.title end
+    return "'" .. topic .. "' is ambiguous; one of (help \"title\"):\n" .. titles(names, 2)
+  end
+
   -- everything under a prefix: "truck" lists truck.* and truck:*
   local under = {}
   for _, en in ipairs(idx.entries) do
@@ -450,6 +618,23 @@ local function lookup(topic)
   end
   if #under > 0 then return topic .. ":\n" .. columns(under, 2) end
   return no_help(topic)
+end
+
+-- M.names() -> every topic help knows by name, sorted: entries, section
+-- and subsection titles (in lower case), glossary terms, parameter names
+-- (what completes after help ")
+function M.names()
+  local idx, set, out = build(), {}, {}
+  for name in pairs(idx.byname) do set[name] = true end
+  for _, s in ipairs(idx.sections) do
+    set[s.title:lower()] = true
+    for _, sub in ipairs(s.subsections or {}) do set[sub.name] = true end
+  end
+  for name in pairs(idx.terms) do set[name] = true end
+  for name in pairs(parameters()) do set[name] = true end
+  for name in pairs(set) do out[#out + 1] = name end
+  table.sort(out)
+  return out
 end
 
 -- M.text(topic) -> text, or nil and a message; topic may be a value

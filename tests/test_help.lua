@@ -191,3 +191,101 @@ test("help text and the man page are the same words", function()
   end
   check(cmp == 5, "compared %d", cmp)
 end)
+
+test("the index shows whole titles; any unique word or prefix of a title finds it", function()
+  H.reset()
+  local topics = text_of(nil)
+  local ex = topics:match("\nEXAMPLES[^\n]*\n(.-)\n\n") or topics:match("\nEXAMPLES[^\n]*\n(.-)$")
+  check(ex, "no EXAMPLES in the index:\n%s", topics)
+  local src = assert(vrsh.embedded("man/vrsh-lua.7"))
+  local examples = src:match("\n%.SH EXAMPLES\n(.-)\n%.SH ")
+  local titles = {}
+  for t in examples:gmatch('\n%.SS "?([^"\n]+)"?') do titles[#titles + 1] = t end
+  check(#titles >= 5, "only %d examples", #titles)
+  local flat = ex:gsub("%s+", " ")
+  for _, t in ipairs(titles) do
+    check(flat:find(t, 1, true), "the index lacks the whole title '%s':\n%s", t, ex)
+    check(text_of(t):sub(1, #t) == t, "help '%s' does not show it", t)
+    -- each word of the title that no other title has (any case), and its prefix
+    for w in t:gmatch("%w+") do
+      local lw, unique = w:lower(), true
+      for _, o in ipairs(titles) do
+        if o ~= t then for ow in o:lower():gmatch("%w+") do if ow:sub(1, #lw) == lw then unique = false end end end
+      end
+      -- (entries, glossary terms and section titles come first: "sweep" is SWEEPS ...)
+      local first = H.text(lw) or ""
+      local other = first:sub(1, #t) ~= t and (first:match("^%S+ +%(glossary") or first:match("^[%u%s,'%-]+  %(")
+                                                or first:match("^[%a_][%w_]*[.:]"))
+      if unique and #lw >= 4 and not other then
+        local got = text_of(lw)
+        check(got:sub(1, #t) == t or got:find("ambiguous", 1, true), "help '%s' gives\n%s\nnot '%s'", lw, got:sub(1, 200), t)
+        local pre = lw:sub(1, #lw - 1)
+        if #pre >= 3 then
+          local g2 = text_of(pre)
+          check(g2:sub(1, #t) == t or g2:find(t, 1, true), "prefix '%s' does not find '%s': %s", pre, t, g2:sub(1, 200))
+        end
+      end
+    end
+  end
+  check(text_of("multiplier"):match("^A multiplier sweep"), "help 'multiplier'")
+  local a = text_of("a")
+  for _, t in ipairs(titles) do
+    if t:match("^A ") then check(a:find(t, 1, true), "help 'a' does not list '%s':\n%s", t, a) end
+  end
+  local s = text_of("examples")
+  for _, t in ipairs(titles) do check(s:gsub("%s+", " "):find(t, 1, true), "help 'examples' does not list '%s'", t) end
+end)
+
+test("the glossary: help on a term gives its meaning, unit and formula, in any case", function()
+  H.reset()
+  local src = assert(vrsh.embedded("man/vrsh-lua.7"))
+  local gl = assert(src:match("\n%.SH GLOSSARY\n(.-)\n%.SH "), "no GLOSSARY section")
+  local n = 0
+  for tag in gl:gmatch("\n%.TP\n%.B?R? ?([^\n]+)") do
+    for w in tag:gsub('"', ""):gmatch("[%w_]+") do
+      local t = text_of(w)
+      check(t:find("(glossary", 1, true) and #t > #w + 30, "term %s: %s", w, t)
+      n = n + 1
+    end
+  end
+  check(n >= 20, "only %d terms", n)
+  check(text_of("dlc"):find("RMS(F - Fs)/Fs", 1, true), "dlc's formula")
+  check(text_of("nu"):find("1 + 6", 1, true) and text_of("DLC"):match("^dlc"), "nu's formula; DLC")
+  check(text_of("kdmin"):find("min(F)/Fs", 1, true), "kdmin")
+  for _, term in ipairs { "dlc", "kdmin", "kdmax", "kdmax_peak", "nu", "liftoff", "aw", "vdv", "IRI", "Gd0" } do
+    check(text_of(term):find("(glossary", 1, true), "%s is not in the glossary", term)
+  end
+end)
+
+test("help on a parameter name: value, unit and meaning in every vehicle that has it", function()
+  H.reset()
+  local t = text_of("KT2")
+  check(t:find("the paper's truck", 1, true) and t:find("N/m", 1, true), "KT2: %s", t)
+  near(tonumber(t:match("the paper's truck %(truck%.new%(%)%): ([%d.e+]+) N/m")), truck.new().KT2, 1e-5, 0, "KT2 value")
+  -- every parameter of every vehicle, with the value the vehicle really has
+  local checked = 0
+  for _, v in ipairs(truck.library()) do
+    local tr = truck.new(v.name)
+    for name, value in pairs(tr:params()) do
+      if name ~= "l5" then
+        local text = text_of(name)
+        local who = v.name == "quynh2011" and "the paper's truck (truck.new())" or ('truck.new("' .. v.name .. '")')
+        local line = text:gsub("\n%s+", " "):match(who:gsub("%p", "%%%0") .. ": ([^,]+),")
+        check(line, "help '%s' lacks %s:\n%s", name, who, text)
+        near(tonumber(line:match("^(%S+)")), value, 1e-5, 1e-12, v.name .. "." .. name)
+        checked = checked + 1
+      end
+    end
+  end
+  check(checked > 150, "only %d parameters checked", checked)
+  check(text_of("kt2"):match("^KT2"), "any case")
+end)
+
+test("help.names: what completes after help \"", function()
+  H.reset()
+  local set = {}
+  for _, n in ipairs(H.names()) do set[n] = true end
+  for _, n in ipairs { "simulate", "truck.new", "truck:scale", "dlc", "KT2", "a single run", "examples", "glossary" } do
+    check(set[n], "help.names lacks %s", n)
+  end
+end)
