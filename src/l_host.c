@@ -5,6 +5,7 @@
  * vrsh.cores() the processor count. */
 #include "vrsh.h"
 #include "cluster.h"
+#include "names.h"
 #include "interrupt.h"
 #include <signal.h>
 #include <stdio.h>
@@ -130,6 +131,57 @@ void vrsh_page(lua_State *L, const char *text, size_t len)
 static int l_rank(lua_State *L) { lua_pushinteger(L, cluster_rank()); return 1; }
 static int l_size(lua_State *L) { lua_pushinteger(L, cluster_size()); return 1; }
 
+/* vrsh.closest(name, candidates [, max [, limit]]) -> {names}: the
+ * candidates (a list, or the keys of a table) nearest to name, best first
+ * (names.c: the one "did you mean" of every message) */
+static int l_closest(lua_State *L)
+{
+    const char *name = luaL_checkstring(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int max = (int)luaL_optinteger(L, 3, 1);
+    lua_Number lim = luaL_optnumber(L, 4, -1);
+    luaL_argcheck(L, max >= 1 && max <= 100, 3, "must be 1 .. 100");
+    /* the candidates as C strings, kept alive by a table on the stack */
+    lua_newtable(L);
+    int list = lua_gettop(L), n = 0;
+    lua_Integer len = (lua_Integer)lua_rawlen(L, 2);
+    if (len > 0) {
+        for (lua_Integer i = 1; i <= len && n < 4096; i++)
+            if (lua_rawgeti(L, 2, i) == LUA_TSTRING) lua_rawseti(L, list, ++n); else lua_pop(L, 1);
+    } else {
+        lua_pushnil(L);
+        while (lua_next(L, 2) && n < 4096) {
+            lua_pop(L, 1);
+            if (lua_type(L, -1) == LUA_TSTRING) { lua_pushvalue(L, -1); lua_rawseti(L, list, ++n); }
+        }
+    }
+    const char **names = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *names, 0);
+    for (int i = 0; i < n; i++) { lua_rawgeti(L, list, i + 1); names[i] = lua_tostring(L, -1); lua_pop(L, 1); }
+    size_t cap = (size_t)max * 68 + 1;
+    char *buf = lua_newuserdatauv(L, cap, 0);
+    int limit = lim < 0 ? -1 : lim > 1e6 ? 1000000 : (int)lim;
+    int found = limit < 0 ? names_closest(name, names, sizeof names[0], n, max, buf, cap)
+                          : names_closest_within(name, names, sizeof names[0], n, max, limit, buf, cap);
+    lua_createtable(L, found, 0);
+    /* split "a, b, c" back into names: the candidates' own strings */
+    const char *p = buf;
+    for (int k = 1; k <= found && *p; k++) {
+        const char *q = strstr(p, ", ");
+        size_t l = q ? (size_t)(q - p) : strlen(p);
+        lua_pushlstring(L, p, l);
+        lua_rawseti(L, -2, k);
+        p += l + (q ? 2 : 0);
+    }
+    return 1;
+}
+
+/* vrsh.names_distance(a, b) -> the edit distance closest() ranks by */
+static int l_names_distance(lua_State *L)
+{
+    lua_pushinteger(L, names_distance(luaL_checkstring(L, 1), luaL_checkstring(L, 2)));
+    return 1;
+}
+
 /* vrsh.page(text) */
 static int l_page(lua_State *L)
 {
@@ -154,6 +206,10 @@ int vrsh_open_host(lua_State *L)
     lua_setfield(L, -2, "cores");
     lua_pushcfunction(L, l_rank);
     lua_setfield(L, -2, "rank");
+    lua_pushcfunction(L, l_closest);
+    lua_setfield(L, -2, "closest");
+    lua_pushcfunction(L, l_names_distance);
+    lua_setfield(L, -2, "names_distance");
     lua_pushcfunction(L, l_size);
     lua_setfield(L, -2, "size");
     lua_pop(L, 1);
