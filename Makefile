@@ -28,6 +28,11 @@ PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 ALL_CFLAGS = -std=c99 $(OPT) $(WARN) -pthread -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600 \
              -DVRSH_VERSION='"$(VERSION)"' $(MPI_DEF) -Isrc -I$(B) $(PKG_CFLAGS) $(CFLAGS)
 ALL_LIBS   = $(PKG_LIBS) -lpthread -lm $(LDFLAGS)
+# the C unit tests, the fuzz drivers and the benchmark core link the core
+# against GSL (and MPI) only: a core file that called Lua or readline would
+# fail to link there (the layers, enforced by the build)
+CORE_PKGS  := gsl $(if $(filter 1,$(MPI)),ompi-c)
+CORE_LIBS  = $(shell pkg-config --libs $(CORE_PKGS) 2>/dev/null) -lpthread -lm $(LDFLAGS)
 
 B ?= build
 # Files that include lua.h are main.c and l_*.c; everything else is the pure C core
@@ -63,7 +68,7 @@ $(B)/embedded.o: $(B)/embedded.c
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
 $(B)/tests/%: tests/c/%.c $(CORE_OBJ) tests/c/ctest.h | $(B)/.dir
-	$(CC) $(ALL_CFLAGS) -Itests/c -o $@ $< $(CORE_OBJ) $(ALL_LIBS)
+	$(CC) $(ALL_CFLAGS) -Itests/c -o $@ $< $(CORE_OBJ) $(CORE_LIBS)
 
 $(B)/.dir:
 	mkdir -p $(B)/tests && touch $@
@@ -85,9 +90,9 @@ vrsh-debug: $(LUA_OBJ) $(CORE_OBJ) $(B)/embedded.o
 FUZZ_SRC := tests/fuzz/fuzz_profile.c
 CTESTS   += $(B)/tests/test_fuzz_corpus $(B)/tests/test_fuzz_strtod_corpus
 $(B)/tests/test_fuzz_corpus: tests/fuzz/regress.c $(FUZZ_SRC) $(CORE_OBJ) | $(B)/.dir
-	$(CC) $(ALL_CFLAGS) -o $@ tests/fuzz/regress.c $(FUZZ_SRC) $(CORE_OBJ) $(ALL_LIBS)
+	$(CC) $(ALL_CFLAGS) -o $@ tests/fuzz/regress.c $(FUZZ_SRC) $(CORE_OBJ) $(CORE_LIBS)
 $(B)/tests/test_fuzz_strtod_corpus: tests/fuzz/regress.c tests/fuzz/fuzz_strtod.c $(CORE_OBJ) | $(B)/.dir
-	$(CC) $(ALL_CFLAGS) -DCORPUS='"tests/fuzz/corpus-strtod"' -o $@ tests/fuzz/regress.c tests/fuzz/fuzz_strtod.c $(CORE_OBJ) $(ALL_LIBS)
+	$(CC) $(ALL_CFLAGS) -DCORPUS='"tests/fuzz/corpus-strtod"' -o $@ tests/fuzz/regress.c tests/fuzz/fuzz_strtod.c $(CORE_OBJ) $(CORE_LIBS)
 
 FUZZ_TIME   ?= 120
 FUZZ_TARGET ?= profile
@@ -149,7 +154,7 @@ $(B)/bench/clock.so: bench/clock.c | $(B)/.dir
 
 $(B)/bench/bench_core: bench/bench_core.c bench/paper_rhs.c bench/paper_rhs.h $(CORE_OBJ) | $(B)/.dir
 	@mkdir -p $(B)/bench
-	$(CC) $(ALL_CFLAGS) -Ibench -o $@ bench/bench_core.c bench/paper_rhs.c $(CORE_OBJ) $(ALL_LIBS)
+	$(CC) $(ALL_CFLAGS) -Ibench -o $@ bench/bench_core.c bench/paper_rhs.c $(CORE_OBJ) $(CORE_LIBS)
 
 install: vrsh
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man7 $(DESTDIR)$(SHAREDIR)/lua \
