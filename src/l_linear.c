@@ -240,6 +240,14 @@ static void road_spectra(lua_State *L, int idx, int o, const char *fn, LinRoad *
     const char *fnn = fn;
     double band[2] = { 0.011, 2.83 };
     int has_band = 0;
+    /* the band: option 'band', or the road table's own */
+    if (lua_istable(L, idx) && !vrsh_toroad(L, idx) && vrsh_optfield(L, idx, "band") != LUA_TNIL) {
+        if (!lua_istable(L, -1) || lua_rawlen(L, -1) != 2) luaL_error(L, "%s: the road's 'band' must be {nmin, nmax} in cycle/m", fn);
+        for (int i = 0; i < 2; i++) { lua_rawgeti(L, -1, i + 1); band[i] = lua_tonumber(L, -1); lua_pop(L, 1); }
+        if (!(band[0] > 0 && band[1] > band[0] && band[1] < 1e3)) luaL_error(L, "%s: the road's 'band' must be 0 < nmin < nmax (cycle/m)", fn);
+        has_band = 1;
+        lua_pop(L, 1);
+    } else if (lua_istable(L, idx) && !vrsh_toroad(L, idx)) lua_pop(L, 1);
     if (o && vrsh_optfield(L, o, "band") != LUA_TNIL) {
         if (!lua_istable(L, -1) || lua_rawlen(L, -1) != 2) luaL_error(L, "%s: option 'band' must be {nmin, nmax} in cycle/m", fn);
         for (int i = 0; i < 2; i++) { lua_rawgeti(L, -1, i + 1); band[i] = lua_tonumber(L, -1); lua_pop(L, 1); }
@@ -279,7 +287,7 @@ static void road_spectra(lua_State *L, int idx, int o, const char *fn, LinRoad *
         s.Gd0 = iso8608_class_Gd0(cls);
         if (isnan(s.Gd0)) luaL_error(L, "%s: road class must be one of A .. H (got %s)", fn, cls);
     } else if (lua_istable(L, idx)) {
-        static const char *const names[] = { "Gd0", "w", "class", NULL };
+        static const char *const names[] = { "Gd0", "w", "class", "band", NULL };
         vrsh_checkopts(L, idx, fn, names, VRSH_OPTS_ONE);
         if (vrsh_optfield(L, idx, "class") == LUA_TSTRING) {
             cls = lua_tostring(L, -1);
