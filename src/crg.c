@@ -228,6 +228,10 @@ static int prepare(Crg *c, long ln, int has_v, const double v[2])
         int j = 0;
         while (j + 2 < n && c->sec[j + 1].v <= c->vt[t]) j++;
         double w = (c->vt[t] - c->sec[j].v) / (c->sec[j + 1].v - c->sec[j].v);
+        /* on a section (to a nanometre: v from LONG_SECTION_V_RIGHT + k
+         * INCREMENT is rounded) is that section, exactly */
+        if (fabs(c->vt[t] - c->sec[j].v) <= 1e-9) w = 0;
+        if (fabs(c->vt[t] - c->sec[j + 1].v) <= 1e-9) w = 1;
         c->j[t] = j;
         c->w[t] = w < 0 ? 0 : w > 1 ? 1 : w;
     }
@@ -314,8 +318,9 @@ static int read_text(Crg *c, LineReader *lr)
         memset(rec, ' ', 80);
         memcpy(rec, line, L);
         /* long: a row starts on a new record and takes what it needs;
-         * kernel: every field of the record, in order */
-        size_t nf = c->longfmt ? (size_t)(c->nch - c->have) : (L + w - 1) / w;
+         * kernel: every field of the record, in order; a record is 80
+         * characters, the blanks a short line lacks are NaN fields */
+        size_t nf = c->longfmt ? (size_t)(c->nch - c->have) : per;
         if (nf > per) nf = per;
         for (size_t k = 0; k < nf; k++) {
             double v;
@@ -355,7 +360,7 @@ static int read_binary(Crg *c, LineReader *lr)
         size_t nv = (size_t)got / vs;
         if (c->longfmt && nv > (size_t)c->nch) nv = (size_t)c->nch;     /* the rest is padding */
         if ((size_t)got % vs && (!c->longfmt || nv < (size_t)c->nch)) {
-            rc = fail_at(c, at + (long long)(got / (long)vs * (long)vs), "the data block ends inside a %zu-byte number", vs);
+            rc = fail_at(c, at + (long long)(got / (long)vs * (long)vs), "the data block ends inside a number (of %zu bytes)", vs);
             break;
         }
         for (size_t k = 0; k < nv && rc == 0; k++) rc = feed(c, get_be(buf + k * vs, c->dbl), at + (long long)(k * vs));

@@ -206,7 +206,7 @@ test("errors name the line, or the byte offset in binary data", function()
   refuses(base(bp) .. ": byte " .. #b .. ": the data block has 7 rows, the header says 10", road.load, bp)
   -- cut inside a number, inside a row
   local cut = file(binary("KRBI", 10, { nopad = true }):sub(1, -3))
-  refuses(": byte " .. (hb + 10 * 6 * 4 - 4) .. ": the data block ends inside a 4-byte number", road.load, cut)
+  refuses(": byte " .. (hb + 10 * 6 * 4 - 4) .. ": the data block ends inside a number (of 4 bytes)", road.load, cut)
   local inrow = file(binary("KDBI", 10, { nopad = true }):sub(1, -17))
   refuses(": byte " .. (hb + 10 * 6 * 8 - 16) .. ": the data block ends inside a row (4 of 6 values)", road.load, inrow)
   -- an all-NaN row inside the data (NaN is padding only at the end)

@@ -276,6 +276,69 @@ TEST(large_file)
     remove(p);
 }
 
+/* the profile formats engineers have (issue 14): each case a file, the
+ * options and either the message or the left height at x (metres) */
+TEST(real_world_files)
+{
+    static const struct {
+        const char *name, *text;
+        unsigned given;
+        double missing, dx, x, want;
+        int col[3], chan[2], reverse;
+        const char *msg;
+    } cases[] = {
+        { "r1.erd", "ERDFILEV2.00\n      2,      3,     -1,      1,      5,       0.2500,     -1,\nUNITSNAMmm      mm\nXUNITS  m\nEND\n0 0\n1 2\n2 4\n",
+          0, 0, 0, 0.25, 0.001, { 0 }, { 0 }, 0, NULL },
+        { "r2.erd", "ERDFILEV2.00\n3,3,-1,1,5,0.25,-1,\nUNITSNAMmm      mm      in\nEND\n0 0 0\n1 2 0.1\n2 4 0.2\n",
+          PO_CHANNELS, 0, 0, 0.5, 0.002, { 0 }, { 1, 3 }, 0, NULL },
+        { "r3.erd", "ERDFILEV2.00\n3,3,-1,1,5,0.25,-1,\nEND\n0 0 0\n1 2 0.1\n2 4 0.2\n",
+          0, 0, 0, 0, 0, { 0 }, { 0 }, 0, "r3.erd:2: 3 channels; vrsh reads 1 (both tracks) or 2 (left, right) by itself" },
+        { "r4.csv", "Distance (m),Elevation (mm)\n0,0\n0.5,1\n1,2\n", 0, 0, 0, 1.0, 0.002, { 0 }, { 0 }, 0, NULL },
+        { "r5.csv", "x [ft],height_in\n0,0\n1,1\n2,2\n", 0, 0, 0, 0.6096, 0.0508, { 0 }, { 0 }, 0, NULL },
+        { "r6.csv", "x,h (thou)\n0,0\n1,1\n", 0, 0, 0, 0, 0, { 0 }, { 0 }, 0,
+          "r6.csv:1: cannot read the unit 'thou' of column 2 ('h (thou)'): give units =" },
+        { "r7.csv", "x,h\n0,0.001\n0.1,0.002\n0.2,-9999\n0.3,0.004\n", PO_MISSING, -9999, 0, 0.2, 0.002, { 0 }, { 0 }, 0, NULL },
+        { "r8.csv", "x,h\n0,0.001\n0.1,0.002\n0.2,-9999\n0.3,0.004\n", 0, 0, 0, 0, 0, { 0 }, { 0 }, 0,
+          "r8.csv:4: the height jumps 9999 m between samples 0.1 m apart (-9999 after 0.002 in the file)" },
+        { "r9.csv", "0;0\n0,125;0,0137\n0,25;0,015\n", 0, 0, 0, 0.125, 0.0137, { 0 }, { 0 }, 0, NULL },
+        { "r10.csv", "x,a,b,c\n0,0,0,0\n1,0.001,0.002,0.003\n", PO_COLUMNS, 0, 0, 1.0, 0.001, { 1, 2, 4 }, { 0 }, 0, NULL },
+        { "r11.csv", "0\n0.001\n0.002\n", PO_DX, 0, 0.5, 0.5, 0.001, { 0 }, { 0 }, 0, NULL },
+        { "r12.csv", "x,h\n10,0\n9,0.001\n8,0.003\n", PO_REVERSE, 0, 0, 2.0, 0.003, { 0 }, { 0 }, 1, NULL },
+        { "r13.csv", "x,h\n10,0\n9,0.001\n8,0.003\n", 0, 0, 0, 0, 0, { 0 }, { 0 }, 0,
+          "r13.csv:3: x is not increasing (9 after 10): x decreasing down the file needs reverse = true" },
+        { "r14.csv", "x,h\n0,0\n1,0.001\n", PO_CHANNELS, 0, 0, 0, 0, { 0 }, { 1, 2 }, 0,
+          "r14.csv: option 'channels' is for ERD files (CSV: columns =); this is an CSV file" },
+        { "r15.csv", "x,h\n0,0\n1,50\n2,0,0\n", 0, 0, 0, 0, 0, { 0 }, { 0 }, 0,
+          "r15.csv:4: expected 2 columns like the first data line, got 3" },
+        { "r16.csv", "x,h,\n0,0,\n1,0.002,\n", 0, 0, 0, 1.0, 0.002, { 0 }, { 0 }, 0, NULL },
+    };
+    char err[600];
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        const char *p = write_file(cases[k].name, cases[k].text);
+        ProfileOpts o = { 0 };
+        o.given = cases[k].given;
+        o.missing = cases[k].missing;
+        o.dx = cases[k].dx;
+        o.reverse = cases[k].reverse;
+        memcpy(o.col, cases[k].col, sizeof o.col);
+        memcpy(o.chan, cases[k].chan, sizeof o.chan);
+        Road *r = profile_load(p, &o, err, sizeof err);
+        if (cases[k].msg) {
+            const char *base = strrchr(err, '/');
+            CHECK(!r && base && strncmp(base + 1, cases[k].msg, strlen(cases[k].msg)) == 0, "%s: %s, want '%s...'",
+                  cases[k].name, r ? "accepted" : err, cases[k].msg);
+        } else {
+            CHECK(r, "%s: %s", cases[k].name, err);
+            if (r) {
+                double h, dh;
+                road_eval(r, ROAD_LEFT, cases[k].x, &h, &dh);
+                CHECK(fabs(h - cases[k].want) < 1e-12, "%s: left at %g m is %.17g, want %g", cases[k].name, cases[k].x, h, cases[k].want);
+            }
+        }
+        road_free(r);
+    }
+}
+
 int main(void)
 {
     snprintf(dir, sizeof dir, "/tmp/vrsh_pio_XXXXXX");
@@ -285,6 +348,7 @@ int main(void)
     RUN(malformed_inputs);
     RUN(number_parser_equals_strtod);
     RUN(line_length_cap);
+    RUN(real_world_files);
     RUN(large_file);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

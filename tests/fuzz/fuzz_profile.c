@@ -1,17 +1,23 @@
 /* fuzz_profile.c — fuzz target for the road profile readers (src/profile_io.c).
  *
  * The input is the whole file: it is written to a private temp file and read
- * with profile_load() (CSV or ERD, chosen by the reader from the content,
- * exactly as road.load does).  Besides "no crash, no sanitizer report" the
- * target checks what a user relies on:
+ * with profile_load() (CSV, ERD or OpenCRG, chosen by the reader from the
+ * content, exactly as road.load does), once with the default options and
+ * once with a set of options picked by the input's size (missing-value
+ * code, reverse, dx and decimal commas, columns and separator, channels,
+ * CRG offsets).  Besides "no crash, no sanitizer report" the target checks
+ * what a user relies on:
  *   - a rejected file gives a message that starts with the path and a line
- *     ("PATH:LINE: ..."), never an empty or unterminated one;
+ *     ("PATH:LINE: ...") or a byte offset ("PATH: byte N: ..."), never an
+ *     empty or unterminated one;
  *   - an accepted file gives a usable road: n >= 2, finite dx > 0, finite
  *     heights with h[s][0] = 0, finite spline coefficients, finite values and
  *     slopes from road_eval, and at most MAX_GROWTH samples per input byte
  *     (a tiny file must not turn into gigabytes by resampling);
- *   - saving it as CSV and as ERD and loading again gives the same heights
- *     bit for bit (the writer prints %.17g) and the same spacing.
+ *   - saving it as CSV, as ERD and as CRG of doubles (KDBI) and loading
+ *     again gives the same heights bit for bit (the writers print %.17g or
+ *     the bytes) and the same spacing; as CRG of floats (KRBI) each height
+ *     rounded to the nearest float.
  * Built two ways (see the Makefile): with clang -fsanitize=fuzzer for `make
  * fuzz`, and with tests/fuzz/regress.c as a plain program that feeds every
  * corpus file to LLVMFuzzerTestOneInput and prints PASS/FAIL (make check). */
@@ -87,6 +93,12 @@ static int check_message(const char *path, const char *err, size_t errlen)
         while (*p >= '0' && *p <= '9') p++;
         if (p[0] != ':' || p[1] != ' ') return bad("malformed PATH:LINE: prefix: '%s'", err);
         p += 2;
+    } else if (strncmp(p, " byte ", 6) == 0) {   /* binary CRG data: PATH: byte N: */
+        p += 6;
+        if (!(*p >= '0' && *p <= '9')) return bad("malformed PATH: byte N: prefix: '%s'", err);
+        while (*p >= '0' && *p <= '9') p++;
+        if (p[0] != ':' || p[1] != ' ') return bad("malformed PATH: byte N: prefix: '%s'", err);
+        p += 2;
     } else if (*p == ' ') p++;
     else return bad("malformed message: '%s'", err);
     if (!*p) return bad("empty error text: '%s'", err);
@@ -120,23 +132,57 @@ static int check_road(const Road *r, size_t insize)
 
 static int round_trip(const Road *r, int format)
 {
+    static const char *const names[] = { "CSV", "ERD", "CRG KRBI", "CRG KDBI", "CRG LRFI", "CRG LDFI" };
     char err[512];
     if (profile_save(r, out_path, format, err, sizeof err) != 0)
         return bad("saving an accepted road failed: %s", err);
     ProfileOpts o = { 0 };
+    if (format == PROFILE_CSV || format == PROFILE_ERD) {   /* steps the first load allowed */
+        o.max_step = HUGE_VAL;
+        o.given = PO_MAXSTEP;
+    }
     Road *q = profile_load(out_path, &o, err, sizeof err);
-    if (!q) return bad("reloading the saved %s failed: %s", format == PROFILE_ERD ? "ERD" : "CSV", err);
+    const char *what = names[format];
+    if (!q) return bad("reloading the saved %s failed: %s", what, err);
     int ok = 1;
-    const char *what = format == PROFILE_ERD ? "ERD" : "CSV";
     if (q->n != r->n) ok = bad("%s round trip: %zu samples, was %zu", what, q->n, r->n);
     else if (fabs(q->dx - r->dx) > 1e-12 * r->dx) ok = bad("%s round trip: dx %.17g, was %.17g", what, q->dx, r->dx);
     else
         for (int s = 0; s < 2 && ok; s++)
-            for (size_t i = 0; i < r->n && ok; i++)
-                if (q->h[s][i] != r->h[s][i])
-                    ok = bad("%s round trip: track %d sample %zu is %.17g, was %.17g", what, s, i, q->h[s][i], r->h[s][i]);
+            for (size_t i = 0; i < r->n && ok; i++) {
+                double want = format == PROFILE_CRG_KRBI ? (double)(float)r->h[s][i] : r->h[s][i];
+                if (q->h[s][i] != want)
+                    ok = bad("%s round trip: track %d sample %zu is %.17g, want %.17g", what, s, i, q->h[s][i], want);
+            }
     road_free(q);
     return ok;
+}
+
+/* a second set of options, picked by the input's size */
+static void variant(ProfileOpts *o, size_t size)
+{
+    memset(o, 0, sizeof *o);
+    switch (size % 6) {
+    case 0: o->missing = -9999; o->max_step = HUGE_VAL; o->given = PO_MISSING | PO_MAXSTEP; break;
+    case 1: o->reverse = 1; o->hscale = 0.001; o->hunit = "mm"; o->given = PO_REVERSE | PO_UNITS; break;
+    case 2: o->dx = 0.1; o->decimal = ','; o->given = PO_DX | PO_DECIMAL; break;
+    case 3: o->col[0] = 1; o->col[1] = 2; o->col[2] = 4; o->sep = ';'; o->given = PO_COLUMNS | PO_SEP; break;
+    case 4: o->chan[0] = 1; o->chan[1] = 3; o->xscale = 0.3048; o->xunit = "ft"; o->given = PO_CHANNELS | PO_XUNITS; break;
+    default: o->v[0] = 0.5; o->v[1] = -0.5; o->given = PO_V; break;
+    }
+}
+
+static void one_load(const ProfileOpts *o, size_t size)
+{
+    char err[512];
+    memset(err, 'X', sizeof err);              /* an unterminated message shows */
+    Road *r = profile_load(in_path, o, err, sizeof err);
+    if (!r) { check_message(in_path, err, sizeof err); return; }
+    if (check_road(r, size) && r->n <= 200000) {
+        if (round_trip(r, PROFILE_CSV) && round_trip(r, PROFILE_ERD) && round_trip(r, PROFILE_CRG_KDBI))
+            round_trip(r, PROFILE_CRG_KRBI);
+    }
+    road_free(r);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -144,14 +190,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     setup();
     fuzz_why[0] = 0;
     if (write_file(in_path, data, size) != 0) { perror("fuzz_profile: write"); exit(2); }
-    char err[512];
-    memset(err, 'X', sizeof err);              /* an unterminated message shows */
     ProfileOpts o = { 0 };
-    Road *r = profile_load(in_path, &o, err, sizeof err);
-    if (!r) { check_message(in_path, err, sizeof err); return 0; }
-    if (check_road(r, size) && r->n <= 200000) {
-        if (round_trip(r, PROFILE_CSV)) round_trip(r, PROFILE_ERD);
+    one_load(&o, size);
+    if (!fuzz_why[0]) {
+        variant(&o, size);
+        one_load(&o, size);
     }
-    road_free(r);
     return 0;
 }
