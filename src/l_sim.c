@@ -8,6 +8,7 @@
 #include "sim.h"
 #include "vehicle.h"
 #include "names.h"
+#include "road_analysis.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -579,8 +580,9 @@ static void push_points(lua_State *L, const SimResult *res)
 static int r_csv(lua_State *L);
 static int r_series(lua_State *L);
 static int r_columns(lua_State *L);
+static int r_psd(lua_State *L);
 static const luaL_Reg meth[] = {
-    { "csv", r_csv }, { "series", r_series }, { "columns", r_columns }, { NULL, NULL }
+    { "csv", r_csv }, { "series", r_series }, { "columns", r_columns }, { "psd", r_psd }, { NULL, NULL }
 };
 
 static const char *const fields[] = {
@@ -742,11 +744,9 @@ static int r_columns(lua_State *L)
     return 1;
 }
 
-/* res:series(name) -> { v1, v2, ... } */
-static int r_series(lua_State *L)
+/* the index of column `name`, or an error of fn naming the closest ones */
+static int column_index(lua_State *L, const SimResult *res, const char *name, const char *fn)
 {
-    const SimResult *res = checkrecord(L, "result:series");
-    const char *name = luaL_checkstring(L, 2);
     int c = sim_column_index(res, name);
     if (c < 0) {
         enum { MAXCOL = VEH_MAXTYRE + VEH_MAXLINK + VEH_MAXDOF + SIM_MAXPOINT + 1 };
@@ -755,9 +755,18 @@ static int r_series(lua_State *L)
         int nc = sim_ncol(res);
         for (int i = 0; i < nc; i++) ptr[i] = sim_column(res, i, names[i], sizeof names[i]);
         if (names_closest(name, ptr, sizeof ptr[0], nc, 3, near, sizeof near))
-            return luaL_error(L, "result:series: unknown column '%s' (did you mean %s?)", name, near);
-        return luaL_error(L, "result:series: unknown column '%s' (see res:columns())", name);
+            return luaL_error(L, "%s: unknown column '%s' (did you mean %s?)", fn, name, near);
+        return luaL_error(L, "%s: unknown column '%s' (see res:columns())", fn, name);
     }
+    return c;
+}
+
+/* res:series(name) -> { v1, v2, ... } */
+static int r_series(lua_State *L)
+{
+    const SimResult *res = checkrecord(L, "result:series");
+    const char *name = luaL_checkstring(L, 2);
+    int c = column_index(L, res, name, "result:series");
     size_t n = res->rec.n;
     if (n > (size_t)0x7fffffff) return luaL_error(L, "result:series: record too long for a table");
     lua_createtable(L, (int)n, 0);
@@ -766,6 +775,105 @@ static int r_series(lua_State *L)
         lua_pushnumber(L, sim_record_get(&res->rec, i, c));
         lua_rawseti(L, -2, (lua_Integer)i + 1);
     }
+    return 1;
+}
+
+/* the unit of column c, squared per Hz (its PSD's) */
+static const char *psd_unit(const SimResult *res, int c)
+{
+    const Vehicle *v = res->veh;
+    if (c >= 1 && c <= v->ntyre) return "N^2/Hz";
+    if (c > v->ntyre && c <= v->ntyre + v->nsusp) return "m^2/Hz";
+    c -= 1 + v->ntyre + v->nsusp;
+    if (c < v->ndof) return v->dof_kind[c] == DOF_Z ? "m^2/Hz" : "rad^2/Hz";
+    return "(m/s^2)^2/Hz";
+}
+
+/* res:psd(name [, {segment = s, overlap = 0.5, window = "hann"}]) ->
+ * {f = {Hz...}, G = {...}, column =, unit =, segment =}: the one-sided PSD
+ * of a recorded column by Welch's method (road_welch on the samples as a
+ * profile in time), each segment's mean removed, scaled so that sum G df
+ * is the variance */
+static int r_psd(lua_State *L)
+{
+    static const char *const opts[] = { "segment", "overlap", "window", NULL };
+    static const char *const windows[] = { "hann", "hamming", "rect", NULL };
+    const SimResult *res = checkrecord(L, "result:psd");
+    const char *name = luaL_checkstring(L, 2);
+    int c = column_index(L, res, name, "result:psd");
+    if (c == 0) return luaL_error(L, "result:psd: column 't' is the time itself; give a force, a "
+                                     "compression, a coordinate or an acceleration");
+    size_t n = res->rec.n;
+    double dt = res->out_dt * (double)res->rec_stride;
+    if (n < 16) return luaL_error(L, "result:psd: the record has %d rows, too few for a spectrum (16 at least)", (int)n);
+    WelchSpec ws = { 0, 0.5, WIN_HANN };
+    size_t seg = 64;                                 /* default: the largest 2^k <= n/4, at least 64 */
+    while (seg * 2 <= n / 4) seg *= 2;
+    if (seg > n) seg = n;
+    if (!lua_isnoneornil(L, 3)) {
+        luaL_checktype(L, 3, LUA_TTABLE);
+        vrsh_checkopts(L, 3, "result:psd", opts, VRSH_OPTS_LIST);
+        int given;
+        double s = optnum(L, 3, "segment", "result:psd", &given);
+        if (given) {
+            double k = floor(s / dt + 0.5);
+            if (!(isfinite(s) && k >= 16 && k <= (double)n)) {
+                char b1[32], b2[32], b3[32];
+                return luaL_error(L, "result:psd: option 'segment' must be between 16 samples (%s s) and the record "
+                                  "(%s s) (got %s)", vrsh_fmtnum(b1, sizeof b1, 16 * dt),
+                                  vrsh_fmtnum(b2, sizeof b2, (double)n * dt), vrsh_fmtnum(b3, sizeof b3, s));
+            }
+            seg = (size_t)k;
+        }
+        double ov = optnum(L, 3, "overlap", "result:psd", &given);
+        if (given) {
+            if (!(ov >= 0.0 && ov < 1.0)) badopt(L, "result:psd", "overlap", "in [0, 1)", ov);
+            ws.overlap = ov;
+        }
+        int t = vrsh_optfield(L, 3, "window");
+        if (t != LUA_TNIL) {
+            int w = -1;
+            for (int i = 0; t == LUA_TSTRING && windows[i]; i++) if (strcmp(lua_tostring(L, -1), windows[i]) == 0) w = i;
+            if (w < 0) return luaL_error(L, "result:psd: option 'window' must be 'hann', 'hamming' or 'rect' (got %s)",
+                                         t == LUA_TSTRING ? lua_tostring(L, -1) : luaL_typename(L, -1));
+            ws.window = w == 0 ? WIN_HANN : w == 1 ? WIN_HAMMING : WIN_RECT;
+        }
+        lua_pop(L, 1);
+    }
+    ws.seg = seg;
+    /* the column as a one-track "road" in time: dx = the row interval;
+     * scaled into a road's range of heights (forces are 1e4 N), and the
+     * spectrum scaled back by the square */
+    double *x = lua_newuserdatauv(L, n * sizeof *x, 0);   /* freed by the GC, also on an error */
+    double amax = 0.0;
+    for (size_t i = 0; i < n; i++) { x[i] = sim_record_get(&res->rec, i, c); if (fabs(x[i]) > amax) amax = fabs(x[i]); }
+    double scale = amax > 0.0 ? amax / 100.0 : 1.0;
+    for (size_t i = 0; i < n; i++) x[i] /= scale;
+    char err[200];
+    Road *rd = road_new(n, dt, x, NULL, err, sizeof err);
+    if (!rd) return luaL_error(L, "result:psd: %s", err);
+    double *f = NULL, *G = NULL, *G2 = NULL;
+    size_t m = road_welch(rd, &ws, &f, &G, &G2, NULL, NULL, err, sizeof err);
+    road_free(rd);
+    if (m == 0) {
+        free(f); free(G); free(G2);
+        if (strcmp(err, "interrupted") == 0) return luaL_error(L, "interrupted");
+        return luaL_error(L, "result:psd: %s", err);
+    }
+    lua_createtable(L, 0, 5);
+    lua_createtable(L, (int)m, 0);
+    for (size_t k = 0; k < m; k++) { lua_pushnumber(L, f[k]); lua_rawseti(L, -2, (lua_Integer)k + 1); }
+    lua_setfield(L, -2, "f");
+    lua_createtable(L, (int)m, 0);
+    for (size_t k = 0; k < m; k++) { lua_pushnumber(L, G[k] * scale * scale); lua_rawseti(L, -2, (lua_Integer)k + 1); }
+    lua_setfield(L, -2, "G");
+    free(f); free(G); free(G2);
+    lua_pushstring(L, name);
+    lua_setfield(L, -2, "column");
+    lua_pushstring(L, psd_unit(res, c));
+    lua_setfield(L, -2, "unit");
+    lua_pushnumber(L, (double)seg * dt);
+    lua_setfield(L, -2, "segment");
     return 1;
 }
 

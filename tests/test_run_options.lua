@@ -121,7 +121,7 @@ test("ride comfort: aw of a steady sine is the ISO 2631-1 table's Wk times its r
   for _, c in ipairs { { f = 1, wk = 0.482 }, { f = 4, wk = 0.967 }, { f = 8, wk = 1.036 } } do
     local v = 10                                              -- m/s
     local rd = sine_road(800, v / c.f, 0.002)
-    local res = simulate(q, rd, { speed = 36, warmup = 10, record = false, points = { "seat" } })
+    local res = simulate(q, rd, { speed = 36, warmup = 10, cover = "road", record = false, points = { "seat" } })
     local p = res.points[1]
     near(p.aw / p.rms, c.wk, 0.01, 0, string.format("aw / rms at %g Hz", c.f))
     -- vdv of a sine: aw (1.5 T)^(1/4)
@@ -141,4 +141,39 @@ test("a record worth noticing is announced before the run", function()
   local quiet = io.popen(string.format("%s -q -e 'simulate(truck.new(), nil, {speed = 72, duration = 100})' 2>&1",
     os.getenv("VRSH") or "./vrsh")):read("a")
   check(quiet == "", "a small record warned: %s", quiet)
+end)
+
+test("res:psd: a recorded column's spectrum in Hz, its integral the variance", function()
+  local q = truck.new("quarter")
+  local res = simulate(q, sine_road(400, 10 / 3, 0.003), { speed = 36, warmup = 5, cover = "road", points = { "seat" } })
+  local p = res:psd("F1")
+  check(p.column == "F1" and p.unit == "N^2/Hz" and p.segment > 1, "fields %s %s %s", p.column, p.unit, p.segment)
+  -- the peak at the excitation: 10 m/s over a 3.33 m wavelength = 3 Hz
+  local kmax = 1
+  for k = 2, #p.G do if p.G[k] > p.G[kmax] then kmax = k end end
+  local df = p.f[2] - p.f[1]
+  check(math.abs(p.f[kmax] - 3) <= df, "peak at %g Hz, not 3 Hz", p.f[kmax])
+  near(df, 1 / p.segment, 1e-12, 0, "resolution 1/segment")
+  -- Parseval: sum G df is the variance of the samples
+  local F, m, v, s = res:series("F1"), 0, 0, 0
+  for _, x in ipairs(F) do m = m + x end
+  m = m / #F
+  for _, x in ipairs(F) do v = v + (x - m) ^ 2 end
+  for _, g in ipairs(p.G) do s = s + g * df end
+  near(s, v / #F, 0.01, 0, "sum G df")
+  -- the unit follows the column
+  check(res:psd("body.z").unit == "m^2/Hz" and res:psd("Aseat").unit == "(m/s^2)^2/Hz", "units")
+  local pr = simulate(truck.new(), road.iso8608 { length = 60 }, { speed = 60 })
+  check(pr:psd("D2L").unit == "m^2/Hz" and pr:psd("trailer.theta").unit == "rad^2/Hz", "units of the paper's truck")
+  local p2 = res:psd("F1", { segment = 2, overlap = 0, window = "rect" })
+  near(p2.segment, 2, 1e-12, 0, "segment option")
+  fails("result:psd: column 't' is the time itself", res.psd, res, "t")
+  fails("result:psd: unknown column 'F2L'", res.psd, res, "F2L")
+  fails("result:psd: unknown option 'segmnt' %(did you mean segment", res.psd, res, "F1", { segmnt = 1 })
+  fails("result:psd: option 'segment' must be between 16 samples", res.psd, res, "F1", { segment = 1e9 })
+  fails("result:psd: option 'window' must be 'hann', 'hamming' or 'rect' %(got box%)", res.psd, res, "F1", { window = "box" })
+  fails("result:psd: nothing was recorded", function()
+    local nr = simulate(q, sine_road(100, 3, 0.003), { speed = 36, record = false })
+    return nr:psd("F1")
+  end)
 end)
