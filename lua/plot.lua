@@ -323,6 +323,9 @@ function M.curves(o)
   return r
 end
 
+local known_series = { t0 = 1, t1 = 1, file = 1, size = 1, title = 1, print = 1, xlabel = 1, ylabel = 1,
+  xrange = 1, yrange = 1 }
+
 -- plot.series(res, names [, opts]): recorded time histories of a result
 -- (res:series), wheel forces in kN.  opts: t0, t1 (s), file, size, title, print.
 function M.series(res, names, o)
@@ -333,6 +336,7 @@ function M.series(res, names, o)
   end
   o = o or {}
   if type(o) ~= "table" then error(fmt("%s: argument 'opts' must be a table (got %s)", fname, type(o)), 2) end
+  check_options(fname, o, known_series)
   local okres = pcall(function() return res.series end)
   if not okres or (type(res) ~= "table" and type(res) ~= "userdata") then
     error(fmt("%s: argument 'res' must be a simulation result (got %s)", fname, type(res)), 2)

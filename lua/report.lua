@@ -187,6 +187,11 @@ function M.table(rows, columns, opts)
   end
   opts = opts or {}
   if type(opts) ~= "table" then error(fmt("report.table: argument 'opts' must be a table {title =, digits =} (got %s)", type(opts)), 2) end
+  for k in pairs(opts) do
+    if k ~= "title" and k ~= "digits" then
+      error(fmt("report.table: unknown option '%s' (options: title digits)", tostring(k)), 2)
+    end
+  end
   local digits = opts.digits or 4
   if mtype(digits) ~= "integer" or digits < 1 or digits > 17 then
     error(fmt("report.table: option 'digits' must be an integer in 1..17 (got %s)", tostring(digits)), 2)
@@ -386,6 +391,10 @@ end
 function M.json(value, path, opts)
   if type(path) == "table" and opts == nil then path, opts = nil, path end
   opts = opts or {}
+  if type(opts) ~= "table" then error(fmt("report.json: argument 'opts' must be a table {indent =} (got %s)", type(opts)), 2) end
+  for k in pairs(opts) do
+    if k ~= "indent" then error(fmt("report.json: unknown option '%s' (options: indent)", tostring(k)), 2) end
+  end
   local indent = opts.indent == nil and 2 or opts.indent
   if mtype(indent) ~= "integer" or indent < 0 or indent > 16 then
     error(fmt("report.json: option 'indent' must be an integer in 0..16 (got %s)", tostring(indent)), 2)

@@ -492,8 +492,9 @@ static int opt_int(lua_State *L, int opts, const char *name, int dflt, int lo, i
 /* vrsh.pp(v [, {depth=, items=, width=}]) -> string */
 static int l_pp_string(lua_State *L)
 {
+    static const char *const opts[] = { "depth", "items", "width", NULL };
     luaL_checkany(L, 1);
-    if (!lua_isnoneornil(L, 2)) luaL_checktype(L, 2, LUA_TTABLE);
+    if (!lua_isnoneornil(L, 2)) vrsh_checkopts(L, 2, "vrsh.pp", opts, VRSH_OPTS_LIST);
     int depth = opt_int(L, 2, "depth", 4, 0, 100);
     int items = opt_int(L, 2, "items", 40, 1, 100000);
     int width = opt_int(L, 2, "width", 78, 10, 10000);

@@ -191,3 +191,8 @@ test("text plots: curves marked by their group, no value returned, y labels from
   local s = io.open(svg):read("a")
   check(s:find("bounce (m), wheel force (kN)", 1, true), "mixed columns: both units in the label")
 end)
+
+test("plot.series refuses an unknown option", function()
+  local res = { series = function() return { 0, 1 } end }
+  fails("plot.series: unknown option 'xlable' %(did you mean 'xlabel'%?%)", plot.series, res, { "F1L" }, { xlable = "s" })
+end)

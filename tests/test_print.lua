@@ -166,3 +166,7 @@ test("a result's tables print as the data: res.axles as a table in axle order", 
   local one = pp(res.axles[2])
   check(one:find("dlc = " .. pp(res.axles[2].dlc), 1, true), "a record: %s", one)
 end)
+
+test("vrsh.pp refuses an unknown option", function()
+  fails("vrsh.pp: unknown option 'dpth' %(did you mean depth%?%)", vrsh.pp, {}, { dpth = 1 })
+end)

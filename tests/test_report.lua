@@ -287,3 +287,9 @@ test("manual: an entry for every function of report, plot, sweep and simulate_ba
   table.sort(missing)
   check(#missing == 0, "no manual entry for: %s", table.concat(missing, ", "))
 end)
+
+test("report.table and report.json refuse unknown options", function()
+  fails("report.table: unknown option 'titel' %(options: title digits%)", report.table, { { a = 1 } }, { "a" }, { titel = "x" })
+  fails("report.table: unknown option 'digit'", report.table, { { a = 1 } }, { digit = 3 })
+  fails("report.json: unknown option 'indnet' %(options: indent%)", report.json, {}, nil, { indnet = 0 })
+end)
