@@ -82,20 +82,6 @@ static int pass_job(void *ctx, size_t k)
     return f->st[i];
 }
 
-static double optnum(lua_State *L, int t, const char *key, double def, double lo, double hi)
-{
-    int ty = vrsh_optfield(L, t, key);
-    if (ty == LUA_TNIL) { lua_pop(L, 1); return def; }
-    if (ty != LUA_TNUMBER) luaL_error(L, FN ": option '%s' must be a number (got %s)", key, luaL_typename(L, -1));
-    double v = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-    if (!(v >= lo && v <= hi)) {
-        char a[32], b[32], c[32];
-        luaL_error(L, FN ": option '%s' must be between %s and %s (got %s)", key, vrsh_fmtnum(a, sizeof a, lo),
-                   vrsh_fmtnum(b, sizeof b, hi), vrsh_fmtnum(c, sizeof c, v));
-    }
-    return v;
-}
 
 /* the vehicle at the stack top: its index in f->veh (added once) */
 static int add_vehicle(lua_State *L, Fleet *f, const char *what)
@@ -194,12 +180,12 @@ static int fleet_l_run(lua_State *L)
     if (vrsh_optfield(L, 1, "road") == LUA_TNIL) return luaL_error(L, FN ": option 'road' is required");
     int road_idx = lua_gettop(L);                     /* 3: the road */
     vrsh_checkroad(L, road_idx);
-    double passes = optnum(L, 1, "passes", 100, 1, MAX_PASSES);
+    double passes = vrsh_optnum(L, 1, FN, "passes", 100, 1, 0, MAX_PASSES, "");
     if (passes != floor(passes)) return luaL_error(L, FN ": option 'passes' must be a whole number");
     size_t n = f->n = (size_t)passes;
-    double dx = optnum(L, 1, "dx", 0.5, 0.01, 100);
-    double seed = optnum(L, 1, "seed", 1, 1, 4294967295.0);
-    int workers = (int)optnum(L, 1, "workers", batch_cpus(), 1, 1024);
+    double dx = vrsh_optnum(L, 1, FN, "dx", 0.5, 0.01, 0, 100, "");
+    double seed = vrsh_optnum(L, 1, FN, "seed", 1, 1, 0, 4294967295.0, "");
+    int workers = (int)vrsh_optnum(L, 1, FN, "workers", batch_cpus(), 1, 0, 1024, "");
     f->pv = calloc(n, sizeof *f->pv);
     f->ps = calloc(n, sizeof *f->ps);
     if (!f->pv || !f->ps) return luaL_error(L, FN ": out of memory for %I passes", (lua_Integer)n);

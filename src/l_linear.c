@@ -18,51 +18,6 @@
 
 static const char *const friction_names[] = { "off", "viscous", NULL };
 
-/* option `key` of the table at t as a number in (lo, hi]; def when absent */
-static double optnum(lua_State *L, int t, const char *fn, const char *key, double def, double lo, double hi,
-                     const char *unit)
-{
-    if (t == 0) return def;
-    int ty = vrsh_optfield(L, t, key);
-    if (ty == LUA_TNIL) { lua_pop(L, 1); return def; }
-    if (ty != LUA_TNUMBER) luaL_error(L, "%s: option '%s' must be a number (got %s)", fn, key, luaL_typename(L, -1));
-    double v = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-    if (!(v > lo && v <= hi)) {
-        char a[32], b[32], c[32];
-        luaL_error(L, "%s: option '%s' must be > %s and <= %s%s (got %s)", fn, key, vrsh_fmtnum(a, sizeof a, lo),
-                   vrsh_fmtnum(b, sizeof b, hi), unit, vrsh_fmtnum(c, sizeof c, v));
-    }
-    return v;
-}
-
-static int optchoice(lua_State *L, int t, const char *fn, const char *key, int def, const char *const names[])
-{
-    if (t == 0) return def;
-    int ty = vrsh_optfield(L, t, key);
-    int r = def;
-    if (ty != LUA_TNIL) {
-        const char *s = ty == LUA_TSTRING ? lua_tostring(L, -1) : NULL;
-        r = -1;
-        for (int i = 0; s && names[i]; i++) if (strcmp(s, names[i]) == 0) r = i;
-        if (r < 0) {
-            luaL_Buffer b;
-            luaL_buffinit(L, &b);
-            for (int i = 0; names[i]; i++) {
-                luaL_addstring(&b, i ? (names[i + 1] ? ", " : " or ") : "");
-                luaL_addchar(&b, '"');
-                luaL_addstring(&b, names[i]);
-                luaL_addchar(&b, '"');
-            }
-            luaL_pushresult(&b);
-            luaL_error(L, "%s: option '%s' must be %s (got %s)", fn, key, lua_tostring(L, -1),
-                       s ? s : luaL_typename(L, -2));
-        }
-    }
-    lua_pop(L, 1);
-    return r;
-}
-
 /* option `key` as a list of numbers in (lo, hi], pushed as a userdata array; its length */
 static double *optlist(lua_State *L, int t, const char *fn, const char *key, double lo, double hi, size_t *n)
 {
@@ -107,7 +62,7 @@ static int t_modes(lua_State *L)
     static const char *const names[] = { "friction", NULL };
     int o = 0;
     if (!lua_isnoneornil(L, 2)) { vrsh_checkopts(L, 2, fn, names, VRSH_OPTS_ONE); o = 2; }
-    int fr = optchoice(L, o, fn, "friction", LIN_FRICTION_OFF, friction_names);
+    int fr = vrsh_optchoice(L, o, fn, "friction", friction_names[LIN_FRICTION_OFF], friction_names);
     LinMode *m = lua_newuserdatauv(L, (size_t)v->ndof * sizeof *m, 0);
     int mi = lua_gettop(L);
     char err[200], name[2 * VEH_NAMELEN];
@@ -164,9 +119,9 @@ static int t_frf(lua_State *L)
     vrsh_checkopts(L, 2, fn, names, VRSH_OPTS_LIST);
     if (vrsh_optfield(L, 2, "speed") == LUA_TNIL) return luaL_error(L, "%s: option 'speed' (km/h) is required", fn);
     lua_pop(L, 1);
-    double kmh = optnum(L, 2, fn, "speed", 0, 0, MAX_KMH, " km/h");
-    int in = optchoice(L, 2, fn, "input", IN_BOTH, inputs), out = optchoice(L, 2, fn, "output", 0, outputs);
-    int fr = optchoice(L, 2, fn, "friction", LIN_FRICTION_OFF, friction_names);
+    double kmh = vrsh_optnum(L, 2, fn, "speed", 0, 0, 1, MAX_KMH, " km/h");
+    int in = vrsh_optchoice(L, 2, fn, "input", inputs[IN_BOTH], inputs), out = vrsh_optchoice(L, 2, fn, "output", outputs[0], outputs);
+    int fr = vrsh_optchoice(L, 2, fn, "friction", friction_names[LIN_FRICTION_OFF], friction_names);
     size_t nf;
     double *f = optlist(L, 2, fn, "f", 0, 1e4, &nf);     /* stack: opts, [f] */
     if (f) {
@@ -175,8 +130,8 @@ static int t_frf(lua_State *L)
             return luaL_error(L, "%s: give option 'f' or 'fmin', 'fmax', 'n', not both", fn);
         lua_pop(L, 3);
     } else {
-        double fmin = optnum(L, 2, fn, "fmin", 0.5, 0, 1e4, " Hz"), fmax = optnum(L, 2, fn, "fmax", 30, 0, 1e4, " Hz");
-        double dn = optnum(L, 2, fn, "n", 200, 0, MAX_POINTS, "");
+        double fmin = vrsh_optnum(L, 2, fn, "fmin", 0.5, 0, 1, 1e4, " Hz"), fmax = vrsh_optnum(L, 2, fn, "fmax", 30, 0, 1, 1e4, " Hz");
+        double dn = vrsh_optnum(L, 2, fn, "n", 200, 0, 1, MAX_POINTS, "");
         if (dn != floor(dn)) return luaL_error(L, "%s: option 'n' must be a whole number of frequencies", fn);
         if (!(fmax > fmin) && dn > 1) return luaL_error(L, "%s: option 'fmax' must be > 'fmin'", fn);
         nf = (size_t)dn;
@@ -295,21 +250,21 @@ static void road_spectra(lua_State *L, int idx, int o, const char *fn, LinRoad *
             if (isnan(s.Gd0)) luaL_error(L, "%s: road class must be one of A .. H (got %s)", fn, cls);
         }
         lua_pop(L, 1);
-        s.Gd0 = optnum(L, idx, fn, "Gd0", cls ? s.Gd0 : NAN, 0, 1, " m^3");
+        s.Gd0 = vrsh_optnum(L, idx, fn, "Gd0", cls ? s.Gd0 : NAN, 0, 1, 1, " m^3");
         if (isnan(s.Gd0)) luaL_error(L, "%s: the road table needs 'Gd0' (m^3) or 'class'", fn);
-        s.w = optnum(L, idx, fn, "w", 2.0, 0, 10, "");
+        s.w = vrsh_optnum(L, idx, fn, "w", 2.0, 0, 1, 10, "");
     } else {
         luaL_error(L, "%s: argument 2 must be a road, an ISO class letter or {Gd0 =, w =} (got %s)", fn,
                    luaL_typename(L, idx));
     }
     if (cls) snprintf(s.cls, sizeof s.cls, "%s", cls);
-    s.tracks = optchoice(L, o, fn, "tracks", ISO_INDEPENDENT, tracks_names);
-    s.B = optnum(L, o, fn, "separation", s.B, 0, 100, " m");
+    s.tracks = vrsh_optchoice(L, o, fn, "tracks", tracks_names[ISO_INDEPENDENT], tracks_names);
+    s.B = vrsh_optnum(L, o, fn, "separation", s.B, 0, 1, 100, " m");
     if (s.tracks == ISO_AMMON) {
         if (!cls || iso8608_ammon_class(cls, &s.am_Op, &s.am_p) < 0)
             luaL_error(L, "%s: tracks = \"ammon\" needs a road of class A .. E", fn);
     }
-    double pts = optnum(L, o, fn, "points", 2000, 1, MAX_POINTS, "");
+    double pts = vrsh_optnum(L, o, fn, "points", 2000, 1, 1, MAX_POINTS, "");
     size_t np = (size_t)pts;
     double *buf = lua_newuserdatauv(L, 4 * np * sizeof(double), 0);
     double *n = buf, *G = buf + np, *g = buf + 2 * np;
@@ -344,7 +299,7 @@ static int l_spectral_dlc(lua_State *L)
         return luaL_error(L, "%s: argument 3 must be the options table {speed = km/h, ...} (got %s)", fn, luaL_typename(L, 3));
     lua_settop(L, 3);
     vrsh_checkopts(L, 3, fn, names, VRSH_OPTS_LIST);
-    int fr = optchoice(L, 3, fn, "friction", LIN_FRICTION_OFF, friction_names);
+    int fr = vrsh_optchoice(L, 3, fn, "friction", friction_names[LIN_FRICTION_OFF], friction_names);
     size_t ns = 0;
     double *speeds = optlist(L, 3, fn, "speeds", 0, MAX_KMH, &ns);   /* stack: ..., [speeds] */
     int many = speeds != NULL;
@@ -352,7 +307,7 @@ static int l_spectral_dlc(lua_State *L)
     if (!many) {
         if (vrsh_optfield(L, 3, "speed") == LUA_TNIL) return luaL_error(L, "%s: option 'speed' (km/h) or 'speeds' is required", fn);
         lua_pop(L, 1);
-        one = optnum(L, 3, fn, "speed", 0, 0, MAX_KMH, " km/h");
+        one = vrsh_optnum(L, 3, fn, "speed", 0, 0, 1, MAX_KMH, " km/h");
         speeds = &one;
         ns = 1;
     } else if (vrsh_optfield(L, 3, "speed") != LUA_TNIL) {
@@ -363,7 +318,7 @@ static int l_spectral_dlc(lua_State *L)
     road_spectra(L, 2, 3, fn, &lr, label, sizeof label);
     const char *tr = "measured";
     if (!vrsh_toroad(L, 2)) {
-        int ti = optchoice(L, 3, fn, "tracks", ISO_INDEPENDENT, tracks_names);
+        int ti = vrsh_optchoice(L, 3, fn, "tracks", tracks_names[ISO_INDEPENDENT], tracks_names);
         tr = tracks_names[ti];
     }
     double sdw[VEH_MAXTYRE], sda[VEH_MAXTYRE];

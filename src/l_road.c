@@ -63,28 +63,6 @@ Road **vrsh_road_slot(lua_State *L)
 }
 
 /* number option: def when absent; must lie in [lo, hi] (strict when open) */
-static double optnum(lua_State *L, int t, const char *fn, const char *key, double def,
-                     double lo, int loopen, double hi, const char *unit)
-{
-    double v;
-    char b1[32], b2[32];
-    int ty = vrsh_optfield(L, t, key);
-    if (ty == LUA_TNIL) { lua_pop(L, 1); return def; }
-    if (ty != LUA_TNUMBER)                         /* not "100": as simulate and truck.new */
-        luaL_error(L, "%s: option '%s' must be a number (got %s)", fn, key, luaL_typename(L, -1));
-    v = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-    if (!isfinite(v) || (loopen ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-        char b3[32];
-        vrsh_fmtnum(b1, sizeof b1, lo); vrsh_fmtnum(b2, sizeof b2, hi); vrsh_fmtnum(b3, sizeof b3, v);
-        if (hi < HUGE_VAL && loopen)
-            luaL_error(L, "%s: option '%s' must be > %s and <= %s%s (got %s)", fn, key, b1, b2, unit, b3);
-        if (hi < HUGE_VAL)
-            luaL_error(L, "%s: option '%s' must be between %s and %s%s (got %s)", fn, key, b1, b2, unit, b3);
-        luaL_error(L, "%s: option '%s' must be %s %s%s (got %s)", fn, key, loopen ? ">" : ">=", b1, unit, b3);
-    }
-    return v;
-}
 
 /* array option t[key] of numbers → a temporary buffer (a userdata left on the
  * stack, so nothing leaks on error); NULL when absent */
@@ -120,8 +98,8 @@ static int road_l_flat(lua_State *L)
     const char *fn = "road.flat";
     if (lua_isnoneornil(L, 1)) { lua_settop(L, 0); lua_newtable(L); }   /* road.flat(): the defaults */
     vrsh_checkopts(L, 1, fn, names, VRSH_OPTS_ONE);
-    double length = optnum(L, 1, fn, "length", 1000.0, 0.0, 1, 1e7, " m");
-    double dx = optnum(L, 1, fn, "dx", 0.05, 0.0, 1, 100.0, " m");
+    double length = vrsh_optnum(L, 1, fn, "length", 1000.0, 0.0, 1, 1e7, " m");
+    double dx = vrsh_optnum(L, 1, fn, "dx", 0.05, 0.0, 1, 100.0, " m");
     char err[160];
     LRoad *u = newroad(L);
     u->r = road_flat(length, dx, err, sizeof err);
@@ -161,33 +139,10 @@ static int road_l_profile(lua_State *L)
 static const char *const track_names[] = { "independent", "identical", "isotropic", "ammon", NULL };
 
 /* string option from a list; def when absent */
-static int optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def,
-                     const char *const list[])
-{
-    const char *v = def;
-    int ty = vrsh_optfield(L, t, key);
-    if (ty != LUA_TNIL) {
-        if (ty != LUA_TSTRING) luaL_error(L, "%s: option '%s' must be a string (got %s)", fn, key, luaL_typename(L, -1));
-        v = lua_tostring(L, -1);
-    }
-    for (int i = 0; list[i]; i++)
-        if (strcmp(v, list[i]) == 0) { lua_pop(L, 1); return i; }
-    luaL_Buffer b;
-    luaL_buffinit(L, &b);
-    for (int i = 0; list[i]; i++) {
-        if (i) luaL_addstring(&b, list[i + 1] ? ", " : " or ");
-        lua_pushfstring(L, "'%s'", list[i]);
-        luaL_addvalue(&b);
-    }
-    luaL_pushresult(&b);
-    const char *m = vrsh_closest(v, list);
-    if (m) luaL_error(L, "%s: option '%s' must be %s (got '%s'; did you mean '%s'?)", fn, key, lua_tostring(L, -1), v, m);
-    return luaL_error(L, "%s: option '%s' must be %s (got '%s')", fn, key, lua_tostring(L, -1), v);
-}
 
 int vrsh_road_choice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[])
 {
-    return optchoice(L, t, fn, key, def, list);
+    return vrsh_optchoice(L, t, fn, key, def, list);
 }
 
 static int road_l_iso8608(lua_State *L)
@@ -210,19 +165,19 @@ static int road_l_iso8608(lua_State *L)
         snprintf(s.cls, sizeof s.cls, "%s", c);
     }
     lua_pop(L, 1);
-    s.Gd0 = optnum(L, 1, fn, "Gd0", s.Gd0, 0.0, 1, 1.0, " m^3");
+    s.Gd0 = vrsh_optnum(L, 1, fn, "Gd0", s.Gd0, 0.0, 1, 1.0, " m^3");
     snprintf(s.cls, sizeof s.cls, "%s", iso8608_class_of(s.Gd0));
-    s.w = optnum(L, 1, fn, "w", 2.0, 0.0, 1, 10.0, "");
-    s.length = optnum(L, 1, fn, "length", s.length, 0.0, 1, 1e7, " m");
-    s.dx = optnum(L, 1, fn, "dx", s.dx, 0.0, 1, 10.0, " m");
-    s.taper = optnum(L, 1, fn, "taper", s.taper, 0.0, 0, 1e6, " m");
-    s.B = optnum(L, 1, fn, "track_width", s.B, 0.0, 1, 100.0, " m");
-    double seed = optnum(L, 1, fn, "seed", 1.0, 1.0, 0, 4294967295.0, "");
+    s.w = vrsh_optnum(L, 1, fn, "w", 2.0, 0.0, 1, 10.0, "");
+    s.length = vrsh_optnum(L, 1, fn, "length", s.length, 0.0, 1, 1e7, " m");
+    s.dx = vrsh_optnum(L, 1, fn, "dx", s.dx, 0.0, 1, 10.0, " m");
+    s.taper = vrsh_optnum(L, 1, fn, "taper", s.taper, 0.0, 0, 1e6, " m");
+    s.B = vrsh_optnum(L, 1, fn, "track_width", s.B, 0.0, 1, 100.0, " m");
+    double seed = vrsh_optnum(L, 1, fn, "seed", 1.0, 1.0, 0, 4294967295.0, "");
     if (seed != floor(seed)) luaL_error(L, "%s: option 'seed' must be an integer (got %s)", fn, vrsh_fmtnum(b1, sizeof b1, seed));
     s.seed = (unsigned long)seed;
     int coh_fn = 0;
     if (vrsh_optfield(L, 1, "tracks") == LUA_TFUNCTION) coh_fn = lua_gettop(L);   /* stays on the stack */
-    else { lua_pop(L, 1); s.tracks = optchoice(L, 1, fn, "tracks", "independent", track_names); }
+    else { lua_pop(L, 1); s.tracks = vrsh_optchoice(L, 1, fn, "tracks", "independent", track_names); }
     if (vrsh_optfield(L, 1, "band") != LUA_TNIL) {
         if (!lua_istable(L, -1) || lua_rawlen(L, -1) != 2)
             luaL_error(L, "%s: option 'band' must be {nmin, nmax} in cycle/m", fn);
@@ -237,10 +192,10 @@ static int road_l_iso8608(lua_State *L)
         int a = lua_gettop(L);
         if (!lua_istable(L, a)) luaL_error(L, "%s: option 'ammon' must be a table {Omega_p=, a=, w=, p=}", fn);
         vrsh_checkopts(L, a, "road.iso8608: ammon", amnames, VRSH_OPTS_ONE);
-        s.am_Op = optnum(L, a, fn, "Omega_p", s.am_Op, 0.0, 1, 1e6, "");
-        s.am_a = optnum(L, a, fn, "a", s.am_a, -10.0, 0, 10.0, "");
-        s.am_w = optnum(L, a, fn, "w", s.am_w, 0.0, 1, 20.0, "");
-        s.am_p = optnum(L, a, fn, "p", s.am_p, 0.0, 1, 20.0, "");
+        s.am_Op = vrsh_optnum(L, a, fn, "Omega_p", s.am_Op, 0.0, 1, 1e6, "");
+        s.am_a = vrsh_optnum(L, a, fn, "a", s.am_a, -10.0, 0, 10.0, "");
+        s.am_w = vrsh_optnum(L, a, fn, "w", s.am_w, 0.0, 1, 20.0, "");
+        s.am_p = vrsh_optnum(L, a, fn, "p", s.am_p, 0.0, 1, 20.0, "");
         if (s.tracks != ISO_AMMON) luaL_error(L, "%s: option 'ammon' needs tracks = 'ammon'", fn);
     }
     lua_pop(L, 1);
@@ -283,13 +238,13 @@ static int road_l_bump(lua_State *L)
     vrsh_optfield(L, 1, "height");
     if (lua_isnil(L, -1)) luaL_error(L, "%s: option 'height' (m, negative for a pothole) is required", fn);
     lua_pop(L, 1);
-    double height = optnum(L, 1, fn, "height", 0.0, -10.0, 0, 10.0, " m");
-    double length = optnum(L, 1, fn, "length", 0.5, 0.0, 1, 1e5, " m");
-    double at = optnum(L, 1, fn, "at", 10.0, 0.0, 0, 1e7, " m");
-    double dx = optnum(L, 1, fn, "dx", 0.05, 0.0, 1, 10.0, " m");
-    double total = optnum(L, 1, fn, "total", at + length + 20.0, 0.0, 1, 1e7, " m");
-    int side = optchoice(L, 1, fn, "side", "both", sides);
-    int shape = optchoice(L, 1, fn, "shape", "cosine", shapes);
+    double height = vrsh_optnum(L, 1, fn, "height", 0.0, -10.0, 0, 10.0, " m");
+    double length = vrsh_optnum(L, 1, fn, "length", 0.5, 0.0, 1, 1e5, " m");
+    double at = vrsh_optnum(L, 1, fn, "at", 10.0, 0.0, 0, 1e7, " m");
+    double dx = vrsh_optnum(L, 1, fn, "dx", 0.05, 0.0, 1, 10.0, " m");
+    double total = vrsh_optnum(L, 1, fn, "total", at + length + 20.0, 0.0, 1, 1e7, " m");
+    int side = vrsh_optchoice(L, 1, fn, "side", "both", sides);
+    int shape = vrsh_optchoice(L, 1, fn, "shape", "cosine", shapes);
     LRoad *u = newroad(L);
     u->r = road_bump(height, length, at, side == 2 ? 3 : 1 << side, shape, dx, total, err, sizeof err);
     if (!u->r) luaL_error(L, "%s: %s", fn, err);
@@ -335,14 +290,14 @@ static int welch_opts(lua_State *L, int t, const char *fn, const Road *r, WelchS
     if (track) *track = 0;
     if (lua_isnoneornil(L, t)) return 0;
     vrsh_checkopts(L, t, fn, names, VRSH_OPTS_ONE);
-    if (track) *track = optchoice(L, t, fn, "track", "left", tracks);
-    (void)optchoice(L, t, fn, "method", "welch", methods);
-    double seg = optnum(L, t, fn, "segment", (double)ws->seg * r->dx, 8.0 * r->dx, 0, road_length(r) + r->dx, " m");
+    if (track) *track = vrsh_optchoice(L, t, fn, "track", "left", tracks);
+    (void)vrsh_optchoice(L, t, fn, "method", "welch", methods);
+    double seg = vrsh_optnum(L, t, fn, "segment", (double)ws->seg * r->dx, 8.0 * r->dx, 0, road_length(r) + r->dx, " m");
     ws->seg = (size_t)floor(seg / r->dx + 0.5);
     if (ws->seg > r->n) ws->seg = r->n;
-    ws->overlap = optnum(L, t, fn, "overlap", 0.5, 0.0, 0, 0.95, "");
-    ws->window = optchoice(L, t, fn, "window", "hann", windows);
-    double bands = optnum(L, t, fn, "bands", 0.0, 0.0, 0, 24.0, " per octave");
+    ws->overlap = vrsh_optnum(L, t, fn, "overlap", 0.5, 0.0, 0, 0.95, "");
+    ws->window = vrsh_optchoice(L, t, fn, "window", "hann", windows);
+    double bands = vrsh_optnum(L, t, fn, "bands", 0.0, 0.0, 0, 24.0, " per octave");
     if (bands != floor(bands)) {                   /* 2.5 was cut to 2 without a word */
         char b[32];
         luaL_error(L, "%s: option 'bands' must be a whole number of bands per octave (got %s)", fn,

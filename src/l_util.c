@@ -77,3 +77,50 @@ void vrsh_checkopts(lua_State *L, int idx, const char *fn, const char *const nam
         }
     }
 }
+
+double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
+                   double lo, int loopen, double hi, const char *unit)
+{
+    double v;
+    char b1[32], b2[32];
+    if (t == 0) return def;
+    int ty = vrsh_optfield(L, t, key);
+    if (ty == LUA_TNIL) { lua_pop(L, 1); return def; }
+    if (ty != LUA_TNUMBER)                         /* not "100": numbers are numbers */
+        luaL_error(L, "%s: option '%s' must be a number (got %s)", fn, key, luaL_typename(L, -1));
+    v = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+    if (!isfinite(v) || (loopen ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+        char b3[32];
+        vrsh_fmtnum(b1, sizeof b1, lo); vrsh_fmtnum(b2, sizeof b2, hi); vrsh_fmtnum(b3, sizeof b3, v);
+        if (hi < HUGE_VAL && loopen)
+            luaL_error(L, "%s: option '%s' must be > %s and <= %s%s (got %s)", fn, key, b1, b2, unit, b3);
+        if (hi < HUGE_VAL)
+            luaL_error(L, "%s: option '%s' must be between %s and %s%s (got %s)", fn, key, b1, b2, unit, b3);
+        luaL_error(L, "%s: option '%s' must be %s %s%s (got %s)", fn, key, loopen ? ">" : ">=", b1, unit, b3);
+    }
+    return v;
+}
+
+int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[])
+{
+    const char *v = def;
+    int ty = t ? vrsh_optfield(L, t, key) : (lua_pushnil(L), LUA_TNIL);
+    if (ty != LUA_TNIL) {
+        if (ty != LUA_TSTRING) luaL_error(L, "%s: option '%s' must be a string (got %s)", fn, key, luaL_typename(L, -1));
+        v = lua_tostring(L, -1);
+    }
+    for (int i = 0; list[i]; i++)
+        if (strcmp(v, list[i]) == 0) { lua_pop(L, 1); return i; }
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (int i = 0; list[i]; i++) {
+        if (i) luaL_addstring(&b, list[i + 1] ? ", " : " or ");
+        lua_pushfstring(L, "'%s'", list[i]);
+        luaL_addvalue(&b);
+    }
+    luaL_pushresult(&b);
+    const char *m = vrsh_closest(v, list);
+    if (m) luaL_error(L, "%s: option '%s' must be %s (got '%s'; did you mean '%s'?)", fn, key, lua_tostring(L, -1), v, m);
+    return luaL_error(L, "%s: option '%s' must be %s (got '%s')", fn, key, lua_tostring(L, -1), v);
+}

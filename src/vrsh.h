@@ -65,6 +65,15 @@ void vrsh_checkopts(lua_State *L, int idx, const char *fn, const char *const nam
  * lua_next: an option is what the table holds, and reading it runs no
  * __index that could free a road being worked on); returns its type */
 int vrsh_optfield(lua_State *L, int idx, const char *key);
+/* the option checks every binding shares: optnum reads option `key` of the
+ * table at t (t 0: no table) as a finite number in [lo, hi] (lo excluded when
+ * loopen), def when absent, and raises "<fn>: option 'k' must be > 0 and <= 300
+ * km/h (got -5)"; optchoice reads one of the strings of list (def when
+ * absent) and returns its index, raising "<fn>: option 'k' must be 'a', 'b'
+ * or 'c' (got 'x'; did you mean 'a'?)" */
+double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
+                   double lo, int loopen, double hi, const char *unit);
+int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[]);
 
 /* l_libs.c: standard libraries, the openers above, the embedded-module
  * searcher (require "vrsh.X" finds lua/X.lua) and lua/init.lua. */

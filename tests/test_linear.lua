@@ -161,8 +161,8 @@ test("spectral.dlc: several speeds, classes scale as sqrt(Gd0), errors", functio
   fails("spectral.dlc: option 'tracks' must be", spectral.dlc, t, "C", { speed = 50, tracks = "twin" })
   fails("spectral.dlc: unknown option 'sped'", spectral.dlc, t, "C", { sped = 50 })
   fails("truck:frf: option 'speed' %(km/h%) is required", t.frf, t, {})
-  fails("truck:frf: option 'input' must be \"left\", \"right\", \"both\" or \"antiphase\"", t.frf, t, { speed = 50, input = "up" })
-  fails("truck:modes: option 'friction' must be \"off\" or \"viscous\"", t.modes, t, { friction = "dry" })
+  fails("truck:frf: option 'input' must be 'left', 'right', 'both' or 'antiphase' %(got 'up'%)", t.frf, t, { speed = 50, input = "up" })
+  fails("truck:modes: option 'friction' must be 'off' or 'viscous' %(got 'dry'%)", t.modes, t, { friction = "dry" })
   fails("truck: 'modes' is a method, not a parameter", function() t.modes = 1 end)
 end)
 
