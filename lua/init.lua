@@ -42,3 +42,6 @@ do
   methods.roadfriendly = function(t, o) return require("vrsh.roadfriendly").run(t, o) end
   complete[#complete + 1] = "roadfriendly"
 end
+
+-- the option names TAB completes in an options table (lua/options.lua)
+vrsh.options = require "vrsh.options"

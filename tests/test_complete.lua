@@ -115,3 +115,95 @@ test("vrsh's own names", function()
   check(type(complete) == "function", "vrsh.complete missing")
   fails("vrsh.complete: text must be a string %(got nil%)", complete, nil)
 end)
+
+test("index expressions: res.axles[2].<TAB> and res.wheels[\"...\"]", function()
+  R = simulate(truck.new(), road.iso8608 { length = 60 }, { speed = 50 })
+  same(complete("R.axles[2].d"), { "R.axles[2].dlc" }, "R.axles[2].d")
+  local all = complete("R.axles[2].")
+  check(#all == 11 and all[1] == "R.axles[2].Fs", "R.axles[2].: %s", table.concat(all, " "))
+  same(complete("x = R.wheels[3].si"), { "R.wheels[3].side" }, "in an assignment")
+  Tbl = { list = { { alpha = 1 } }, ["k k"] = { beta = 2 } }
+  same(complete('Tbl["k k"].be'), { 'Tbl["k k"].beta' }, "a string key")
+  same(complete("Tbl.list[1].al"), { "Tbl.list[1].alpha" }, "an integer key")
+  same(complete("Tbl.list[9].al"), {}, "a missing index")
+  same(complete("R.axles[2]"), {}, "no separator after the index")
+  R, Tbl = nil, nil
+end)
+
+test("option names in an options table, by the function and argument", function()
+  T, RD = truck.new(), road.iso8608 { length = 100 }
+  same(complete("simulate(T, RD, {sp"), { "speed" }, "simulate's 3rd argument")
+  same(complete("simulate(T, RD, {speed = 72, rec"), { "record" }, "after another option")
+  same(complete("road.iso8608{cl"), { "class" }, "a table call")
+  same(complete("RD:psd{se"), { "segment" }, "a road's method")
+  same(complete("sweep.run{spe"), { "speeds" }, "a lazy module's function")
+  same(complete("x = {sp"), complete("sp"), "a table that is no argument: globals")
+  same(complete("simulate(T, RD, {speed = spe"), complete("spe"), "a value: globals")
+  T, RD = nil, nil
+end)
+
+test("strings: help topics, a result's columns, library vehicles; other strings are file names", function()
+  R = simulate(truck.new(), road.iso8608 { length = 60 }, { speed = 50 })
+  same(complete('help "simulate_b'), { "simulate_batch" }, "help topic")
+  same(complete('help("truck.li'), { "truck.library" }, "help( topic")
+  same(complete('R:series("F2'), { "F2L", "F2R" }, "columns")
+  same(complete("R:psd('bogie2."), { "bogie2.phi", "bogie2.theta", "bogie2.z" }, "columns after ' (psd)")
+  same(complete('truck.new("rig'), { "rigid2", "rigid3" }, "vehicles")
+  same(complete('road.load("/tmp/x'), {}, "a file name: readline's")
+  same(complete('x = "-- not a comment'), {}, "a string")
+  same(complete('-- help "sim'), {}, "a comment")
+  R = nil
+end)
+
+-- the names listed for completion are options the functions know: each one
+-- given alone (with a value no option accepts) is not an "unknown option"
+test("vrsh.options: every name is an option of its function", function()
+  local rd = road.iso8608 { length = 100 }
+  local res = simulate(truck.new(), rd, { speed = 50 })
+  local bad = "\1bad"
+  local calls = {
+    simulate = function(o) return simulate(truck.new(), rd, o) end,
+    simulate_batch = function(o) return simulate_batch({}, o) end,
+    ["road.load"] = function(o) return road.load("/nonexistent/x.csv", o) end,
+    ["road:save"] = function(o) return rd:save("/nonexistent/x.csv", o) end,
+    ["result:psd"] = function(o) return res:psd("F1L", o) end,
+    ["plot.series"] = function(o) o.print = false; return plot.series(res, "F1L", o) end,
+    ["report.table"] = function(o) return report.table({ { a = 1 } }, { "a" }, o) end,
+    ["report.print"] = function(o) return report.table({ { a = 1 } }, { "a" }, o) end,
+    ["report.json"] = function(o) return report.json({}, nil, o) end,
+    ["vrsh.pp"] = function(o) return vrsh.pp({}, o) end,
+  }
+  local n = 0
+  for fname, args in pairs(vrsh.options) do
+    for _, names in pairs(args) do
+      for _, name in ipairs(names) do
+        local call = calls[fname]
+        if not call then
+          local obj, meth = fname:match("^(%a+):(%a+)$")
+          if obj == "road" then call = function(o) return rd[meth](rd, o) end
+          else
+            local mod, f = fname:match("^([%a_]+)%.([%a_%d]+)$")
+            call = function(o) return _G[mod][f](o) end
+          end
+        end
+        local ok, err = pcall(call, { [name] = bad })
+        check(ok or not tostring(err):find("unknown option '" .. name .. "'", 1, true), "%s does not know option %s: %s",
+          fname, name, tostring(err))
+        n = n + 1
+      end
+    end
+  end
+  check(n > 100, "only %d option names", n)
+  -- where a function lists its options in the error, the lists agree
+  for _, f in ipairs { "simulate", "simulate_batch" } do
+    local ok, err = pcall(calls[f], { ["\1nosuch"] = 1 })
+    local listed = tostring(err):match("%(options: ([^)]+)%)")
+    check(listed, "%s: no list in %s", f, tostring(err))
+    local want = {}
+    for w in listed:gmatch("%S+") do want[#want + 1] = w end
+    local got = vrsh.options[f][f == "simulate" and 3 or 2]
+    table.sort(want); local g = { table.unpack(got) }; table.sort(g)
+    check(table.concat(g, " ") == table.concat(want, " "), "%s: completion offers %s, the function knows %s", f,
+      table.concat(g, " "), table.concat(want, " "))
+  end
+end)

@@ -148,6 +148,36 @@ if "$VRSH" -q -e 'T = truck.new(); os.exit(#vrsh.complete("T.KT") >= 2 and 0 or 
     keys C-u
 fi
 
+# completion through an index, of option names, in strings, of file names
+# given by absolute and ~ paths
+mkdir -p "$tmp/dd" && touch "$tmp/dd/abc_profile.csv"
+type_line 'rr = simulate(truck.new(), road.iso8608{length = 60}, {speed = 50}); tt = truck.new(); ro = road.iso8608{length = 80};'
+wait_prompt
+keys -l 'rr.axles[2].kdmax_p'; keys Tab
+check "TAB completes after an index: rr.axles[2].kdmax_p" '^> rr\.axles\[2\]\.kdmax_peak$'
+keys C-u
+keys -l 'rr.axles[2].'; keys Tab Tab
+check "TAB TAB lists an entry's fields" 'kdmax_peak +liftoff'
+keys C-u
+keys -l 'simulate(tt, ro, {sp'; keys Tab
+check "TAB completes an option name of simulate, with ' = '" '^> simulate\(tt, ro, \{speed = *$'
+keys C-u
+keys -l 'road.iso8608{cl'; keys Tab
+check "TAB completes an option of road.iso8608" '^> road\.iso8608\{class = *$'
+keys C-u
+keys -l 'rr:series("F2'; keys Tab Tab
+check "TAB TAB in res:series(\" lists the record's columns" '^F2L +F2R *$'
+keys C-u
+keys -l 'help "simulate_b'; keys Tab
+check "TAB completes a help topic and closes the string" '^> help "simulate_batch" *$'
+keys C-u
+keys -l "road.load(\"$tmp/dd/abc"; keys Tab
+check "TAB completes an absolute file name in a string" "^> road\\.load\\(\"$tmp/dd/abc_profile\\.csv\" *\$"
+keys C-u
+keys -l 'road.load("~/dd/abc'; keys Tab
+check "TAB completes a ~ file name in a string" '^> road\.load\("~/dd/abc_profile\.csv" *$'
+keys C-u
+
 type_line 'help "pp"'
 check "help \"pp\" shows the manual's entry" 'Print each value readably, as the session does'
 type_line 'help(vrsh.complete)'
