@@ -197,6 +197,24 @@ EOF2
 )
 expect "cli: session errors are printed and the session goes on" "errors" '[ "$err" = "$wanterr" ]'
 
+# issue 17's evaluation and printing rules, through a pipe
+cat >"$tmp/eval.in" <<'EOF2'
+=1+1
+1, 2.5, "x"
+{1, 2}, 3
+"x\r\ny"
+"two\nlines"
+sweep.run{}
+rows = {columns = {"a", "b"}, {a = 1, b = 2, c = 3}, {a = 10, b = 20, c = 30}}
+rows
+EOF2
+IN=$tmp/eval.in run -q -i
+want=$(printf '2\n1\t2.5\t"x"\n{1, 2}\t3\n"x\\r\\ny"\ntwo\nlines\n a   b\n--  --\n 1   2\n10  20\n(2 rows; 2 of 3 columns shown: report.print(_, report.columns(_, true)) shows all)')
+expect "cli: =expr; values tab-separated; a \\r shown quoted; rows print as a table" "printed" \
+    '[ $rc -eq 0 ] && [ "$out" = "$want" ]'
+expect "cli: a usage error of a Lua module names the caller's line, no traceback into the module" "stdin:1:" \
+    '[ "$err" = "stdin:1: sweep.run: option '\''speeds'\'' (km/h) is required" ]'
+
 printf 'exit\nquit\nexit = 5\nexit\n' >"$tmp/exit.in"
 IN=$tmp/exit.in run -q -i
 expect "cli: 'exit' or 'quit' alone says how to leave, unless it is a variable" "hint twice, then 5" \

@@ -274,6 +274,30 @@ if "$VRSH" -q -e 'simulate(truck.new(), road.flat{length = 200}, {speed = 10, re
     check "after the interrupted simulation the session and its variables are intact" '^true +"function"$'
 fi
 
+# a multi-line chunk is one history entry: Up recalls it whole
+type_line 'function cube(x)'
+type_line '  return x * x * x'
+type_line 'end'
+type_line 'cube(3)'
+wait_for '^27$'
+keys Up Up
+check "Up recalls a multi-line chunk whole" '^  return x \* x \* x$'
+keys Enter
+type_line 'cube(4)'
+check "the recalled chunk runs again" '^64$'
+if grep -qx 'function cube(x)' "$tmp/history" && grep -q '^#[0-9]' "$tmp/history"; then
+    pass "the history file keeps the chunk as one entry (after a time stamp)"
+else fail "the history file keeps the chunk as one entry" "$(tail -n 6 "$tmp/history")"; fi
+
+# a single simulate that runs longer than 2 s shows its progress
+if [ -z "${SKIP_SLOW:-}" ]; then
+    type_line 'long = simulate(truck.new(), nil, {speed = 72, duration = 4000, record = false})'
+    check "a long simulate() shows a progress bar" 'simulate \(s\) \[[#.]+\] +[0-9]+/4000' 12
+    wait_prompt
+    type_line 'long.duration'
+    check "the run completes after its bar" '^4000\.0$' 30
+fi
+
 # Ctrl-D ends the session with status 0
 wait_prompt
 keys C-d
