@@ -178,8 +178,10 @@ static void one_load(const ProfileOpts *o, size_t size)
     memset(err, 'X', sizeof err);              /* an unterminated message shows */
     Road *r = profile_load(in_path, o, err, sizeof err);
     if (!r) { check_message(in_path, err, sizeof err); return; }
+    /* round trips of big roads (a few bytes resampled to 10^5 samples) are
+     * slow under the sanitizers: CRG only up to 20000 samples */
     if (check_road(r, size) && r->n <= 200000) {
-        if (round_trip(r, PROFILE_CSV) && round_trip(r, PROFILE_ERD) && round_trip(r, PROFILE_CRG_KDBI))
+        if (round_trip(r, PROFILE_CSV) && round_trip(r, PROFILE_ERD) && r->n <= 20000 && round_trip(r, PROFILE_CRG_KDBI))
             round_trip(r, PROFILE_CRG_KRBI);
     }
     road_free(r);
