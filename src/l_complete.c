@@ -12,6 +12,7 @@
  * functions would otherwise hide; __methods (an array of names or a map
  * name -> function), if present, is what follows ':'. */
 #include "vrsh.h"
+#include "host.h"
 #include "lua_cursor.h"
 #include <stdio.h>
 #include <stdlib.h>

@@ -4,6 +4,7 @@
  * text through a pager in the session, vrsh.clock() a wall clock and
  * vrsh.cores() the processor count. */
 #include "vrsh.h"
+#include "host.h"
 #include "cluster.h"
 #include "names.h"
 #include "interrupt.h"

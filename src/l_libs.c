@@ -1,6 +1,7 @@
 /* l_libs.c — installs the standard libraries, vrsh's bindings and its
  * embedded Lua modules into a fresh state. */
 #include "vrsh.h"
+#include "host.h"
 #include <lualib.h>
 #include <stdio.h>
 #include <string.h>

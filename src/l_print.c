@@ -7,6 +7,7 @@
  * res.axles) is shown as a text table by report.table.  A result's
  * read-only tables (l_sim.c) are shown as the data behind them. */
 #include "vrsh.h"
+#include "host.h"
 #include "interrupt.h"
 #include <math.h>
 #include <stdio.h>

@@ -6,6 +6,7 @@
  * Without a terminal on stdin (vrsh -i < file) lines are read plainly and
  * no prompts are shown, so the session can be driven from a pipe. */
 #include "vrsh.h"
+#include "host.h"
 #include "interrupt.h"
 #include <errno.h>
 #include <fcntl.h>

@@ -4,6 +4,7 @@
  * that appends a traceback, and Ctrl-C arms a hook that raises
  * "interrupted" in Lua code while C loops poll vrsh_interrupted(). */
 #include "vrsh.h"
+#include "host.h"
 #include "cluster.h"
 #include "interrupt.h"
 #include <lualib.h>
