@@ -215,6 +215,19 @@ expect "cli: =expr; values tab-separated; a \\r shown quoted; rows print as a ta
 expect "cli: a usage error of a Lua module names the caller's line, no traceback into the module" "stdin:1:" \
     '[ "$err" = "stdin:1: sweep.run: option '\''speeds'\'' (km/h) is required" ]'
 
+# vrsh(1)'s EXAMPLES: the script run with -i, taken from the page itself,
+# leaves its results to look at; -l loads modules under the names shown
+sed -n '/^\$ cat run.lua$/,/^\$ vrsh/p' man/vrsh.1 | sed '1d;$d' >"$tmp/run.lua"
+printf 'print(type(res), res.axles[2].dlc > 0, #res.axles)\n' >"$tmp/look.in"
+(cd "$tmp" && "$VRSH" -q -i run.lua D <look.in >out 2>err); rc=$?
+out=$(cat "$tmp/out"); err=$(cat "$tmp/err")
+expect "cli: vrsh(1)'s -i example keeps the script's results to look at" "res a result" \
+    '[ $rc -eq 0 ] && [ -s "$tmp/run.lua" ] && [ "$out" = "$(printf "userdata\ttrue\t5")" ] && [ -z "$err" ]'
+ex=$(grep -A2 '^\$ vrsh \\-l vrsh.paper' man/vrsh.1 | head -1 | sed 's/^\$ vrsh //; s/\\-/-/g')
+run $ex -e 'print(type(paper), type(paper.save), type(rep.print))'
+expect "cli: vrsh(1)'s -l example loads the modules as globals ($ex)" "table function function" \
+    '[ $rc -eq 0 ] && [ "$out" = "$(printf "table\tfunction\tfunction")" ]'
+
 printf 'exit\nquit\nexit = 5\nexit\n' >"$tmp/exit.in"
 IN=$tmp/exit.in run -q -i
 expect "cli: 'exit' or 'quit' alone says how to leave, unless it is a variable" "hint twice, then 5" \
