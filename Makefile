@@ -25,6 +25,10 @@ OPT     ?= -O2
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wwrite-strings
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# without the packages a build says how to get them (instead of failing on
+# lua.h): every object waits for the check
+PKG_OK     := $(shell pkg-config --exists $(PKGS) 2>/dev/null && echo yes)
+NEED_PKGS  := $(if $(PKG_OK),,need-packages)
 ALL_CFLAGS = -std=c99 $(OPT) $(WARN) -pthread -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600 \
              -DVRSH_VERSION='"$(VERSION)"' $(MPI_DEF) -Isrc -I$(B) $(PKG_CFLAGS) $(CFLAGS)
 ALL_LIBS   = $(PKG_LIBS) -lpthread -lm $(LDFLAGS)
@@ -44,7 +48,7 @@ CORE_OBJ := $(CORE_SRC:src/%.c=$(B)/%.o)
 EMBED    := $(sort $(wildcard lua/*.lua lua/vehicles/*.lua)) man/vrsh-lua.7 man/vrsh.1 man/vrsh-model.7
 CTESTS   := $(patsubst tests/c/%.c,$(B)/tests/%,$(wildcard tests/c/test_*.c))
 
-.PHONY: all ctests debug check check-asan fuzz demo deps install uninstall clean bench mpi
+.PHONY: all ctests debug check check-asan fuzz demo deps install uninstall clean bench need-packages mpi
 all: $(EXE)
 
 ifeq ($(MPI),1)
@@ -55,8 +59,13 @@ endif
 vrsh: $(LUA_OBJ) $(CORE_OBJ) $(B)/embedded.o
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(ALL_LIBS)
 
-$(B)/%.o: src/%.c $(wildcard src/*.h) | $(B)/.dir
+$(B)/%.o: src/%.c $(wildcard src/*.h) | $(B)/.dir $(NEED_PKGS)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+need-packages:
+	@echo "vrsh: the build needs $(PKGS) with their headers, which pkg-config does not find;" >&2
+	@echo "      'make deps' installs them (as root; Debian: $(DEBS))" >&2
+	@exit 1
 
 $(B)/embed: tools/embed.c | $(B)/.dir
 	$(CC) -std=c99 -O2 -Wall -Wextra -o $@ $<

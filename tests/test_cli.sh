@@ -273,3 +273,11 @@ if "$VRSH" -q -e 'simulate(truck.new(), road.flat{length = 200}, {speed = 10, re
     expect "cli: SIGINT stops a simulation running in C" "interrupted" \
         '[ $rc -eq 1 ] && [ -z "$out" ] && [[ $err == *"interrupted"* ]] && [[ $err == *"in function '\''simulate'\''"* ]]'
 fi
+
+# make without the packages names 'make deps' instead of failing on lua.h
+if command -v make >/dev/null 2>&1 && command -v pkg-config >/dev/null 2>&1; then
+    mout=$(PKG_CONFIG_LIBDIR=/nonexistent make --no-print-directory B="$tmp/build" vrsh 2>&1); rc=$?
+    out=$mout; err=
+    expect "cli: make without the packages says to run 'make deps'" "the message" \
+        '[ $rc -ne 0 ] && [[ $mout == *"'\''make deps'\'' installs them"* ]] && [[ $mout != *"lua.h"* ]] && [ ! -e "$tmp/build/main.o" ]'
+fi
