@@ -14,6 +14,17 @@ local T = truck.new()
 local RD = road.iso8608{class = "C", length = 60, seed = 2}
 local FLAT = road.flat{length = 30, dx = 0.5}
 local RES = simulate(T, FLAT, {speed = 36, duration = 0.3, warmup = 0, out_dt = 0.01})
+-- files for road.load and r:save, made and removed by each run
+local PROFILE, CRG, OUT
+local function files(make)
+  if not make then os.remove(PROFILE); os.remove(CRG); os.remove(OUT); return end
+  PROFILE, CRG, OUT = os.tmpname(), os.tmpname(), os.tmpname()
+  os.remove(CRG); CRG = CRG .. ".crg"
+  local f = assert(io.open(PROFILE, "w"))
+  f:write("Distance (m),a (mm),b (mm),c (mm)\n0,0,0,0\n0.5,1,2,3\n1,2,1,0\n1.5,1,0,-1\n")
+  f:close()
+  RD:save(CRG, {crg = "LRFI"})
+end
 local FREED = road.flat{length = 20}
 getmetatable(FREED).__gc(FREED)
 
@@ -40,6 +51,11 @@ local F = {
   { "road:psd", function(o) return RD:psd(o) end, { "track", "method", "segment", "overlap", "window", "bands" } },
   { "road:coherence", function(o) return RD:coherence(o) end, { "segment", "overlap", "window", "bands" } },
   { "road:classify", function(o) return RD:classify(o) end, { "band" } },
+  { "road:iri", function(o) return RD:iri(o) end, { "segment" } },
+  { "road.load", function(o, p) return road.load(type(p) == "string" and p or PROFILE, o) end,
+    { "units", "xunits", "missing", "sep", "decimal", "columns", "channels", "dx", "reverse", "v", "max_step" } },
+  { "road.load crg", function(o) return road.load(CRG, o) end, { "v", "units" } },
+  { "road:save", function(o) return RD:save(OUT, o) end, { "format", "crg" } },
   { "road + x", function(a) return RD + a end, {} },
   { "result:series", function(a) return RES:series(a) end, {} },
   { "result.field", function(a) return RES[a] end, {} },
@@ -66,6 +82,7 @@ local raw = { "attempt to index", "attempt to call", "attempt to perform arithme
   "attempt to concatenate", "attempt to get length", "bad argument #%d+ to 'fmt'", "bad argument #%d+ to 'format'",
   "bad argument #%d+ to 'write'", "stack overflow" }
 local function run(N, seed)
+  files(true)
   math.randomseed(seed)
   local seen, nok, nerr, bad = {}, 0, 0, {}
   for i = 1, N do
@@ -88,6 +105,7 @@ local function run(N, seed)
     end
     if i % 200 == 0 then collectgarbage() end
   end
+  files(false)
   return nok, nerr, bad
 end
 
