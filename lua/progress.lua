@@ -67,8 +67,12 @@ function M.new(total, opts)
     self.out:flush()
     self.drawn = true
   end
+  -- the bar is cleared, except when a Ctrl-C stopped the work: then it stays
+  -- as it was, and the session's "interrupted" follows on the next line
   function bar.finish(self)
-    if self.drawn then self.out:write("\r\27[K"); self.out:flush() end
+    local v = rawget(_G, "vrsh")
+    local stopped = type(v) == "table" and type(v.interrupted) == "function" and v.interrupted()
+    if self.drawn and not stopped then self.out:write("\r\27[K"); self.out:flush() end
     self.drawn = false
   end
   return bar

@@ -1,8 +1,8 @@
 /* l_host.c — small host services for Lua: vrsh.embedded(name) returns a
  * file compiled into the binary (lua/help.lua reads the manual with it),
  * vrsh.terminal() the size of the terminal, vrsh.page(text) shows a long
- * text through a pager in the session, vrsh.clock() a wall clock and
- * vrsh.cores() the processor count. */
+ * text through a pager in the session, vrsh.clock() a wall clock,
+ * vrsh.cores() the processor count and vrsh.interrupted() a pending Ctrl-C. */
 #include "vrsh.h"
 #include "host.h"
 #include "cluster.h"
@@ -23,6 +23,14 @@ static int l_clock(lua_State *L)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
+    return 1;
+}
+
+/* vrsh.interrupted() -> whether a Ctrl-C is pending (progress displays
+ * leave their line as it is then, for the "interrupted" that follows) */
+static int l_interrupted(lua_State *L)
+{
+    lua_pushboolean(L, vrsh_interrupted());
     return 1;
 }
 
@@ -205,6 +213,8 @@ int vrsh_open_host(lua_State *L)
     lua_setfield(L, -2, "clock");
     lua_pushcfunction(L, l_cores);
     lua_setfield(L, -2, "cores");
+    lua_pushcfunction(L, l_interrupted);
+    lua_setfield(L, -2, "interrupted");
     lua_pushcfunction(L, l_rank);
     lua_setfield(L, -2, "rank");
     lua_pushcfunction(L, l_closest);

@@ -298,6 +298,16 @@ if [ -z "${SKIP_SLOW:-}" ]; then
     check "the run completes after its bar" '^4000\.0$' 30
 fi
 
+# a sweep's progress bar stays as it was when Ctrl-C stops it, and the one
+# "interrupted" follows on the next line (no blank line, no traceback)
+start_long 'rows = sweep.run{speeds = {40, 50, 60, 70}, seeds = 2, road = {length = 20000}}'
+wait_for '^sweep \[' 5
+keys C-c
+if wait_for '^interrupted$' 10 && screen | grep -B1 '^interrupted$' | tail -n 2 | head -n 1 | grep -q '^sweep \[.*\^C$'; then
+    pass "a sweep interrupted: its bar, then 'interrupted' on the next line"
+else fail "a sweep interrupted: its bar, then 'interrupted' on the next line" "other form"; fi
+if screen | grep -q "lua/sweep.lua"; then fail "no traceback into lua/sweep.lua" "shown"; else pass "no traceback into lua/sweep.lua"; fi
+
 # Ctrl-D ends the session with status 0
 wait_prompt
 keys C-d
