@@ -220,14 +220,16 @@ static inline double prof(const Road *r, int t, size_t i)
  * base] - y[i]) / (base dx), stands for the middle of its window, x =
  * (i + base/2) dx; its rectified slope |zs' - zu'| is added to the segment
  * holding that point (segments of length seg from 0, the last taking
- * everything past its start; seg = 0: one segment). */
-static void run_car(const Road *r, const GoldenCar *g, int t, double seg, size_t nseg, double *sum, size_t *cnt)
+ * everything past its start; seg = 0: one segment).  -1 when Ctrl-C
+ * stopped it. */
+static int run_car(const Road *r, const GoldenCar *g, int t, double seg, size_t nseg, double *sum, size_t *cnt)
 {
     size_t base = g->base, i11 = g->i11, n = r->n - base;
     double z0 = (prof(r, t, i11) - prof(r, t, 0)) / 11.0;
     double z[4] = { z0, 0.0, z0, 0.0 }, inv = 1.0 / ((double)base * r->dx);
     double half = 0.5 * (double)base, kseg = seg > 0 ? r->dx / seg : 0.0;
     for (size_t i = 0; i < n; i++) {
+        if ((i & 0xfffff) == 0xfffff && vrsh_interrupted()) return -1;
         double sp = (prof(r, t, i + base) - prof(r, t, i)) * inv, zn[4];
         for (int a = 0; a < 4; a++)
             zn[a] = g->s[a][0] * z[0] + g->s[a][1] * z[1] + g->s[a][2] * z[2] + g->s[a][3] * z[3] + g->p[a] * sp;
@@ -237,6 +239,7 @@ static void run_car(const Road *r, const GoldenCar *g, int t, double seg, size_t
         sum[k] += fabs(z[2] - z[0]);
         cnt[k]++;
     }
+    return 0;
 }
 
 int road_iri(Road *r, double iri[2], char *err, size_t errlen)
@@ -247,7 +250,7 @@ int road_iri(Road *r, double iri[2], char *err, size_t errlen)
     for (int t = 0; t < 2; t++) {
         double sum = 0.0;
         size_t cnt = 0;
-        run_car(r, &g, t, 0.0, 1, &sum, &cnt);
+        if (run_car(r, &g, t, 0.0, 1, &sum, &cnt) != 0) { snprintf(err, errlen, "interrupted"); return -1; }
         iri[t] = 1000.0 * sum / (double)cnt;
     }
     r->iri[0] = iri[0]; r->iri[1] = iri[1];   /* cached in the road */
@@ -260,7 +263,7 @@ int road_hri(const Road *r, double *hri, char *err, size_t errlen)
     if (golden_car(r, &g, err, errlen) != 0) return -1;
     double sum = 0.0;
     size_t cnt = 0;
-    run_car(r, &g, 2, 0.0, 1, &sum, &cnt);
+    if (run_car(r, &g, 2, 0.0, 1, &sum, &cnt) != 0) { snprintf(err, errlen, "interrupted"); return -1; }
     *hri = 1000.0 * sum / (double)cnt;
     return 0;
 }
@@ -294,7 +297,11 @@ int road_iri_segments(const Road *r, double seg, IriSegment *sg, size_t cap, siz
     for (int t = 0; t < 3; t++) {
         memset(sum, 0, n * sizeof *sum);
         memset(cnt, 0, n * sizeof *cnt);
-        run_car(r, &g, t, seg, n, sum, cnt);
+        if (run_car(r, &g, t, seg, n, sum, cnt) != 0) {
+            free(sum); free(cnt);
+            snprintf(err, errlen, "interrupted");
+            return -1;
+        }
         for (size_t k = 0; k < n; k++) {
             double v = cnt[k] ? 1000.0 * sum[k] / (double)cnt[k] : NAN;
             if (t < 2) sg[k].iri[t] = v; else sg[k].hri = v;
