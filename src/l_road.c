@@ -445,7 +445,10 @@ static int m_iri(lua_State *L)
     }
     if (seg == 0.0) {                              /* the whole road */
         double iri[2], hri;
-        if (road_iri(r, iri, err, sizeof err) != 0 || road_hri(r, &hri, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
+        if (road_iri(r, iri, err, sizeof err) != 0 || road_hri(r, &hri, err, sizeof err) != 0) {
+            if (strcmp(err, "interrupted") == 0) luaL_error(L, "interrupted");
+            luaL_error(L, "%s: %s", fn, err);
+        }
         lua_createtable(L, 0, 4);
         setnum(L, "left", iri[0]); setnum(L, "right", iri[1]);
         setnum(L, "mean", 0.5 * (iri[0] + iri[1])); setnum(L, "hri", hri);
@@ -458,7 +461,10 @@ static int m_iri(lua_State *L)
         luaL_error(L, "%s: more than %d segments of %s m", fn, IRI_MAXSEG, vrsh_fmtnum(b1, sizeof b1, seg));
     }
     IriSegment *sg = lua_newuserdatauv(L, cap * sizeof *sg, 0);     /* Lua's memory: nothing leaks */
-    if (road_iri_segments(r, seg, sg, cap, &n, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
+    if (road_iri_segments(r, seg, sg, cap, &n, err, sizeof err) != 0) {
+        if (strcmp(err, "interrupted") == 0) luaL_error(L, "interrupted");
+        luaL_error(L, "%s: %s", fn, err);
+    }
     lua_createtable(L, (int)n, 1);
     for (size_t k = 0; k < n; k++) {
         lua_createtable(L, 0, 6);
