@@ -44,6 +44,7 @@ typedef struct Fleet {
     size_t base;
     const Road *road;
     SimOptions o;
+    gsl_rng *rng;             /* freed by __gc, so an error on the way cannot leak it */
 } Fleet;
 
 static int fleet_gc(lua_State *L)
@@ -58,6 +59,8 @@ static int fleet_gc(lua_State *L)
     if (f->pass) for (size_t i = 0; i < CHUNK; i++) fleet_pass_free(&f->pass[i]);
     if (f->res) for (size_t i = 0; i < CHUNK; i++) sim_result_free(&f->res[i]);
     free(f->pass); free(f->res); free(f->st); free(f->err);
+    if (f->rng) gsl_rng_free(f->rng);
+    f->rng = NULL;
     f->pass = NULL; f->res = NULL; f->st = NULL; f->err = NULL;
     return 0;
 }
@@ -189,7 +192,7 @@ static int fleet_l_run(lua_State *L)
     f->pv = calloc(n, sizeof *f->pv);
     f->ps = calloc(n, sizeof *f->ps);
     if (!f->pv || !f->ps) return luaL_error(L, FN ": out of memory for %I passes", (lua_Integer)n);
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng *rng = f->rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!rng) return luaL_error(L, FN ": out of memory");
     gsl_rng_set(rng, (unsigned long)seed);
     /* the vehicles: a list (cycled) or a mix (drawn by share) */
@@ -197,12 +200,11 @@ static int fleet_l_run(lua_State *L)
     lua_pop(L, 1);
     hm = vrsh_optfield(L, 1, "mix") != LUA_TNIL;
     lua_pop(L, 1);
-    if (hv == hm) { gsl_rng_free(rng); return luaL_error(L, FN ": give option 'vehicles' (a list of trucks) or 'mix' ({{truck =, share =}, ...})"); }
+    if (hv == hm) { return luaL_error(L, FN ": give option 'vehicles' (a list of trucks) or 'mix' ({{truck =, share =}, ...})"); }
     double share[256], total = 0;
     int idx[256], nlist = 0;
     vrsh_optfield(L, 1, hv ? "vehicles" : "mix");
     if (!lua_istable(L, -1) || lua_rawlen(L, -1) < 1 || lua_rawlen(L, -1) > 256) {
-        gsl_rng_free(rng);
         return luaL_error(L, FN ": option '%s' must be a list of 1 .. 256 %s", hv ? "vehicles" : "mix",
                           hv ? "trucks" : "{truck =, share =}");
     }
@@ -210,11 +212,10 @@ static int fleet_l_run(lua_State *L)
     for (int i = 0; i < nlist; i++) {
         lua_rawgeti(L, -1, i + 1);
         if (hm) {
-            if (!lua_istable(L, -1)) { gsl_rng_free(rng); return luaL_error(L, FN ": mix[%d] must be {truck =, share =}", i + 1); }
+            if (!lua_istable(L, -1)) { return luaL_error(L, FN ": mix[%d] must be {truck =, share =}", i + 1); }
             lua_getfield(L, -1, "share");
             double s = lua_tonumber(L, -1);
             if (lua_type(L, -1) != LUA_TNUMBER || !(s > 0 && s < 1e300)) {
-                gsl_rng_free(rng);
                 return luaL_error(L, FN ": mix[%d].share must be a number > 0", i + 1);
             }
             lua_pop(L, 1);
@@ -246,19 +247,18 @@ static int fleet_l_run(lua_State *L)
             lua_pop(L, 1);
         } else {
             nsp = (int)lua_rawlen(L, -2);
-            if (nsp < 1 || nsp > 256) { gsl_rng_free(rng); return luaL_error(L, FN ": option 'speed' must be km/h, {mean =, sd =} or a list of 1 .. 256 speeds"); }
+            if (nsp < 1 || nsp > 256) { return luaL_error(L, FN ": option 'speed' must be km/h, {mean =, sd =} or a list of 1 .. 256 speeds"); }
             for (int i = 0; i < nsp; i++) {
                 lua_rawgeti(L, -2, i + 1);
                 list[i] = lua_tonumber(L, -1);
-                if (!(list[i] > 0 && list[i] <= 300)) { gsl_rng_free(rng); return luaL_error(L, FN ": speed[%d] must be in (0, 300] km/h", i + 1); }
+                if (!(list[i] > 0 && list[i] <= 300)) { return luaL_error(L, FN ": speed[%d] must be in (0, 300] km/h", i + 1); }
                 lua_pop(L, 1);
             }
         }
         lua_pop(L, 1);
-    } else if (ts != LUA_TNIL) { gsl_rng_free(rng); return luaL_error(L, FN ": option 'speed' must be km/h, {mean =, sd =} or a list"); }
+    } else if (ts != LUA_TNIL) { return luaL_error(L, FN ": option 'speed' must be km/h, {mean =, sd =} or a list"); }
     lua_pop(L, 1);
     if (!nsp && !(mean > 0 && mean <= 300 && sd >= 0 && sd <= 100)) {
-        gsl_rng_free(rng);
         return luaL_error(L, FN ": option 'speed' must be in (0, 300] km/h with sd in [0, 100]");
     }
     for (size_t p = 0; p < n; p++) {
@@ -275,7 +275,6 @@ static int fleet_l_run(lua_State *L)
         }
         f->ps[p] = v / 3.6;
     }
-    gsl_rng_free(rng);
     /* the road, the grid, the chunk buffers */
     const Road *road = vrsh_checkroad(L, road_idx);
     double len = road_length(road);
