@@ -463,9 +463,9 @@ end
 
 local function topics()
   local idx = build()
-  local parts = { "vrsh help: help \"name\" or help(value) shows one entry; help \"section\" a section;",
-                  "help \"dlc\" a term of the glossary (help \"glossary\"); help \"KT2\" a vehicle parameter.",
-                  "The same text is in the manual: man vrsh-lua (the Lua API), man vrsh (the session)." }
+  local parts = { "vrsh help: help \"name\" or help(value) shows one entry; help \"section\" a section;\n"
+                  .. "help \"dlc\" a term of the glossary (help \"glossary\"); help \"KT2\" a vehicle parameter.\n"
+                  .. "The same text is in the manual: man vrsh-lua (the Lua API), man vrsh (the session)." }
   local others, seen = {}, {}
   for _, s in ipairs(idx.sections) do
     if #s.entries > 0 then
