@@ -363,7 +363,7 @@ if want(9) then
     local n0, w0, v0 = run(VRSH .. " -q bench/mpi_sweep.lua")
     row("9 cluster", "400-run sweep, plain build, one process (s)", w0 and fmt("%.2f", w0) or "failed")
     for _, ranks in ipairs { 1, 2, 4 } do
-      local n, w, v = run(fmt("mpirun --allow-run-as-root --oversubscribe -n %d ./vrsh-mpi -q bench/mpi_sweep.lua", ranks))
+      local n, w, v = run(fmt("mpirun --allow-run-as-root --oversubscribe --bind-to none -n %d ./vrsh-mpi -q bench/mpi_sweep.lua", ranks))
       row("9 cluster", fmt("the same on %d rank%s (%s), s", ranks, ranks > 1 and "s" or "",
         ranks * 2 > NCORES and fmt("oversubscribed: %d ranks x %d threads on %d cores", ranks, NCORES, NCORES) or "every core"),
         w and fmt("%.2f (%s; same result: %s)", w, w0 and fmt("%.2fx one process", w0 / w) or "-", tostring(v == v0)) or "failed")
