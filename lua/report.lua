@@ -100,6 +100,12 @@ local function specs(fname, rows, columns, all)
   if type(columns) ~= "table" then
     error(fmt("%s: argument 'columns' must be a list of column names (got %s)", fname, type(columns)), 3)
   end
+  for k in pairs(columns) do
+    if math.type(k) ~= "integer" or k < 1 or k > #columns then
+      error(fmt("%s: argument 'columns' must be a list of column names (got a table with the key '%s')", fname,
+        tostring(k)), 3)
+    end
+  end
   local out = {}
   for i, c in ipairs(columns) do
     local s

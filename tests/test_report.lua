@@ -293,3 +293,9 @@ test("report.table and report.json refuse unknown options", function()
   fails("report.table: unknown option 'digit'", report.table, { { a = 1 } }, { digit = 3 })
   fails("report.json: unknown option 'indnet' %(options: indent%)", report.json, {}, nil, { indnet = 0 })
 end)
+
+test("a column list with other keys is refused (an options table in its place)", function()
+  fails("report.csv: argument 'columns' must be a list of column names %(got a table with the key 'bogus'%)",
+    report.csv, { { a = 1 } }, nil, { bogus = 1 })
+  fails("report.table: argument 'columns' must be a list", report.table, { { a = 1 } }, { "a", x = 1 })
+end)
