@@ -302,7 +302,7 @@ end
 local function result_table(v)
   -- a simulation result (userdata): its scalar and table fields
   local t = {}
-  for _, k in ipairs { "speed", "duration", "distance", "wheels", "axles", "suspension" } do
+  for _, k in ipairs { "speed", "duration", "distance", "warmup", "cover", "wheels", "axles", "suspension", "points" } do
     local ok, x = pcall(function() return v[k] end)
     if ok then t[k] = x end
   end

@@ -299,3 +299,10 @@ test("a column list with other keys is refused (an options table in its place)",
     report.csv, { { a = 1 } }, nil, { bogus = 1 })
   fails("report.table: argument 'columns' must be a list", report.table, { { a = 1 } }, { "a", x = 1 })
 end)
+
+test("report.json of a result: its fields, the ride comfort of its points among them", function()
+  local res = simulate(truck.new(), road.iso8608 { length = 60 }, { speed = 50, points = { "seat" } })
+  local j = report.json(res, { indent = 0 })
+  check(j:find('"cover":"road"', 1, true) and j:find('"warmup":' .. report.number(res.warmup), 1, true), "cover, warmup")
+  check(j:find('"points":[{', 1, true) and j:find('"aw":' .. report.number(res.points[1].aw), 1, true), "points: %s", j:sub(1, 300))
+end)
