@@ -177,3 +177,35 @@ test("res:psd: a recorded column's spectrum in Hz, its integral the variance", f
     return nr:psd("F1")
   end)
 end)
+
+test("every library vehicle and a built one: the seat, comfort, spectra and an event's cover", function()
+  local bump = road.bump { height = 0.03, length = 0.5 }
+  local rr = road.iso8608 { class = "C", length = 150, seed = 6 }
+  local built = truck.build {
+    bodies = { { name = "slab", mass = 2000, Iy = 2000, x = 1 } },
+    tyres = { { name = "f", body = "slab", x = 0, y = 0, track = "left", k = 1e6, c = 1e3 },
+              { name = "r", body = "slab", x = 2, y = 0, track = "left", k = 1e6, c = 1e3 } },
+  }
+  local list = { built }
+  for _, v in ipairs(truck.library()) do list[#list + 1] = truck.new(v.name) end
+  for _, t in ipairs(list) do
+    local d = t:describe()
+    local name = d.name or "built"
+    local res = simulate(t, rr, { speed = 60, points = { "seat" } })
+    local p = res.points[1]
+    -- the seat is on a body no tyre stands on (the sprung one), unless there is none
+    local tyre_body = {}
+    for _, y in ipairs(d.tyres) do tyre_body[y.body] = true end
+    local sprung = false
+    for _, b in ipairs(d.bodies) do if not tyre_body[b.name] then sprung = true end end
+    check(not sprung or not tyre_body[p.body], "%s: the seat is on %s, which stands on a tyre", name, p.body)
+    check(p.aw > 0 and p.aw < p.rms * 1.1 and p.peak > p.rms, "%s: aw %g rms %g peak %g", name, p.aw, p.rms, p.peak)
+    local ps = res:psd("F" .. res.wheels[1].name)
+    check(#ps.f > 10 and ps.G[1] >= 0, "%s: psd", name)
+    local ev = simulate(t, bump, { speed = 50, record = false })
+    check(ev.cover == "event", "%s: cover %s", name, ev.cover)
+    for a = 1, #ev.axles do
+      check(ev.axles[a].kdmax_peak > 1.05, "%s: axle %d missed the bump (peak %g)", name, a, ev.axles[a].kdmax_peak)
+    end
+  end
+end)
