@@ -88,8 +88,12 @@ test("memory stays the grid's whatever the number of passes; mixes draw by share
     p:close()
     return kb
   end
-  local a, b = peak(64), peak(640)
-  check(a and b and b - a < 8 * 1024, "peak RSS %s kB for 64 passes, %s kB for 640", tostring(a), tostring(b))
+  -- Under AddressSanitizer freed memory sits in quarantine (256 MB by
+  -- default), so the peak grows with the work done, not with what is kept.
+  if not os.getenv("ASAN_OPTIONS") then
+    local a, b = peak(64), peak(640)
+    check(a and b and b - a < 8 * 1024, "peak RSS %s kB for 64 passes, %s kB for 640", tostring(a), tostring(b))
+  end
   local r = road.iso8608 { class = "C", length = 200, seed = 1 }
   local f = fleet.run { road = r, mix = { { truck = truck.new(), share = 3 }, { truck = truck.new("rigid2"), share = 1 } },
                         passes = 400, speed = 90, progress = false }
