@@ -5,6 +5,7 @@
  * copy of its truck and a reference to its road in its user value. */
 #include "vrsh.h"
 #include "interrupt.h"
+#include "cluster.h"
 #include "sim.h"
 #include "vehicle.h"
 #include "names.h"
@@ -877,11 +878,16 @@ static int r_psd(lua_State *L)
     return 1;
 }
 
-/* res:csv(path) -> path; written to a temp file in the same directory, renamed */
+/* res:csv(path) -> path; written to a temp file in the same directory, renamed;
+ * on a cluster only rank 0 writes, the others return the path */
 static int r_csv(lua_State *L)
 {
     const SimResult *res = checkrecord(L, "result:csv");
     const char *path = luaL_checkstring(L, 2);
+    if (cluster_rank() != 0) {                    /* on a cluster only rank 0 writes */
+        lua_pushstring(L, path);
+        return 1;
+    }
     size_t plen = strlen(path);
     char *tmp = lua_newuserdatauv(L, plen + 16, 0);   /* freed by the GC, even on error */
     snprintf(tmp, plen + 16, "%s.tmpXXXXXX", path);

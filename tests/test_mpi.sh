@@ -87,8 +87,10 @@ local rows = sweep.run { classes = { "C" }, speeds = { 60 }, seeds = 1, road = {
 report.csv(rows, "$tmp/r" .. vrsh.rank() .. ".csv")
 report.json(rows, "$tmp/j" .. vrsh.rank() .. ".json")
 plot.curves { curves = { { x = { 1, 2 }, y = { 1, 2 } } }, file = "$tmp/p" .. vrsh.rank() .. ".png" }
+local res = simulate(truck.new("quarter"), road.iso8608 { class = "C", length = 150, seed = 1 }, { speed = 60 })
+assert(res:csv("$tmp/s" .. vrsh.rank() .. ".csv") == "$tmp/s" .. vrsh.rank() .. ".csv")
 EOF
 $MPIRUN -n 3 "$MPIVRSH" -q "$tmp/write.lua" >/dev/null 2>&1
-files=$(cd "$tmp" && ls r*.csv j*.json p*.png 2>/dev/null | tr '\n' ' ')
-if [ "$files" = "j0.json p0.png r0.csv " ]; then pass "only rank 0 writes ($files)"; else fail "files written: $files"; fi
+files=$(cd "$tmp" && ls r*.csv s*.csv j*.json p*.png 2>/dev/null | tr '\n' ' ')
+if [ "$files" = "j0.json p0.png r0.csv s0.csv " ]; then pass "only rank 0 writes ($files)"; else fail "files written: $files"; fi
 [ $nfail -eq 0 ]
