@@ -179,7 +179,10 @@ int vrsh_road_save(lua_State *L)
     }
     int pf = fmt == 0 ? PROFILE_CSV : fmt == 1 ? PROFILE_ERD : PROFILE_CRG_KRBI + (kind < 0 ? 0 : kind);
     char err[512];
-    if (profile_save(r, path, pf, err, sizeof err) != 0) luaL_error(L, "%s: %s", fn, err);
+    if (profile_save(r, path, pf, err, sizeof err) != 0) {
+        if (strcmp(err, "interrupted") == 0) luaL_error(L, "interrupted");
+        luaL_error(L, "%s: %s", fn, err);
+    }
     lua_settop(L, 1);
     return 1;
 }

@@ -4,6 +4,7 @@
 #include "profile_io.h"
 #include "profile_priv.h"
 #include "crg.h"
+#include "interrupt.h"
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -178,8 +179,10 @@ int profile_save(const Road *r, const char *path, int format, char *err, size_t 
     (void)fchmod(fd, 0666 & ~um);          /* mkstemp makes 0600 */
     FILE *f = fdopen(fd, "wb");
     if (!f) { snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno)); close(fd); remove(tmp); free(tmp); return -1; }
-    int bad = 0;
+    int bad = 0, intr = 0;
     errno = 0;
+    /* a 2000 km text profile takes tens of seconds to write: Ctrl-C reaches it */
+#define POLL(i) (((i) & 0xffff) == 0xffff && vrsh_interrupted() && (intr = bad = 1))
     if (format == PROFILE_ERD) {
         char title[sizeof r->origin];
         snprintf(title, sizeof title, "%s", r->origin[0] ? r->origin : "vrsh");
@@ -188,11 +191,11 @@ int profile_save(const Road *r, const char *path, int format, char *err, size_t 
         bad |= fprintf(f, "ERDFILEV2.00\n%d, %zu, 1, 1, 1, %.17g, 0\n", 2, r->n, r->dx) < 0;
         bad |= fprintf(f, "TITLE vrsh road profile (%s)\nSHORTNAM left right\nLONGNAME left track, right track\n"
                           "UNITSNAM m m\nXNAME distance\nXUNITS m\nEND\n", title) < 0;
-        for (size_t i = 0; i < r->n && !bad; i++)
+        for (size_t i = 0; i < r->n && !bad && !POLL(i); i++)
             bad |= fprintf(f, "%.17g %.17g\n", r->h[0][i], r->h[1][i]) < 0;
     } else if (format == PROFILE_CSV) {
         bad |= fprintf(f, "x_m,left_m,right_m\n") < 0;
-        for (size_t i = 0; i < r->n && !bad; i++)
+        for (size_t i = 0; i < r->n && !bad && !POLL(i); i++)
             bad |= fprintf(f, "%.17g,%.17g,%.17g\n", (double)i * r->dx, r->h[0][i], r->h[1][i]) < 0;
     } else {
         static const int kind[4] = { CRG_KRBI, CRG_KDBI, CRG_LRFI, CRG_LDFI };
@@ -202,8 +205,10 @@ int profile_save(const Road *r, const char *path, int format, char *err, size_t 
     if (fflush(f) != 0) { bad = 1; e = errno; }
     if (fclose(f) != 0) { bad = 1; e = errno; }
     if (!bad && rename(tmp, path) != 0) { bad = 1; e = errno; }
+#undef POLL
     if (bad) {
-        snprintf(err, errlen, "cannot write %s: %s", path, strerror(e));
+        if (intr) snprintf(err, errlen, "interrupted");
+        else snprintf(err, errlen, "cannot write %s: %s", path, strerror(e));
         remove(tmp);
     }
     free(tmp);

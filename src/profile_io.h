@@ -54,7 +54,7 @@ double profile_strtod(const char *s, char **end);
 enum { PROFILE_CSV, PROFILE_ERD, PROFILE_CRG_KRBI, PROFILE_CRG_KDBI, PROFILE_CRG_LRFI, PROFILE_CRG_LDFI };
 /* Write the road: CSV and ERD heights with %.17g (a load gives the same
  * doubles back), CRG as two long sections in the given data format; -1
- * and err on failure, the old file untouched. */
+ * and err on failure ("interrupted" after a Ctrl-C), the old file untouched. */
 int profile_save(const Road *r, const char *path, int format, char *err, size_t errlen);
 
 #endif

@@ -50,6 +50,33 @@ else
     kill -KILL "$pid"; pid=
 fi
 
+# ---- script mode: SIGINT while road:save writes a long text profile (200 km
+# at 5 cm: 4e6 lines, seconds of writing) stops it; no file or temp file left
+cat >"$tmp/save.lua" <<'LUA'
+local r = road.iso8608{class = "C", length = 200000, dx = 0.05, seed = 1}
+io.stderr:write("saving\n")
+r:save(arg[1])
+print("not reached")
+LUA
+"$VRSH" -q "$tmp/save.lua" "$tmp/road.csv" >"$tmp/out" 2>"$tmp/err" &
+pid=$!
+name="interrupt: SIGINT stops road:save, no file left"
+if wait_for "$tmp/err" saving 120; then
+    sleep 0.3; kill -INT "$pid"
+    t0=$SECONDS
+    wait "$pid"; rc=$?; pid=
+    err=$(cat "$tmp/err")
+    if [ $rc -eq 1 ] && [[ $err == *"save.lua:3: interrupted"* ]] && [ ! -e "$tmp/road.csv" ] \
+        && [ -z "$(ls "$tmp" | grep 'road.csv.tmp')" ] && [ $((SECONDS - t0)) -le 2 ]; then
+        pass "$name"
+    else
+        fail "$name" "rc=$rc err=[$err] files=[$(ls "$tmp")]"
+    fi
+else
+    fail "$name" "the script did not start: $(cat "$tmp/err")"
+    kill -KILL "$pid"; pid=
+fi
+
 # ---- script mode: SIGINT while result:csv writes a long record (600 s: ~3 s
 # of writing) stops it; neither the file nor its temp file is left
 cat >"$tmp/csv.lua" <<'LUA'
