@@ -48,6 +48,18 @@ test("coherence of the isotropic model (Lua view)", function()
     check(c.coh2[i] >= -1e-12 and c.coh2[i] <= 1 + 1e-12, "coh2 out of [0, 1]")
     if n > 0.5 then check(c.coh2[i] < 0.05, "coh2 %g at %g cycle/m", c.coh2[i], n) end
   end
+  -- what only the isotropic model gives: tracks that move together at long
+  -- wavelengths (independent tracks give coh2 about 0.01 there, so this fails
+  -- with the feature off)
+  local low = 0
+  for i, n in ipairs(c.n) do
+    if n < 0.02 then low = low + 1; check(c.coh2[i] > 0.5, "isotropic coh2 %g at %g cycle/m", c.coh2[i], n) end
+  end
+  check(low >= 2, "bands below 0.02 cycle/m: %d", low)
+  local ind = road.iso8608{length = 50000, dx = 0.1, tracks = "independent", seed = 4}:coherence{segment = 204.8, bands = 3}
+  for i, n in ipairs(ind.n) do
+    if n < 0.02 then check(ind.coh2[i] < 0.1, "independent coh2 %g at %g cycle/m", ind.coh2[i], n) end
+  end
   local id = road.iso8608{length = 2000, tracks = "identical"}
   local ci = id:coherence{bands = 3}
   near(ci.coh2[5], 1, 1e-9, 0, "identical tracks")
