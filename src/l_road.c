@@ -348,28 +348,20 @@ static int m_coherence(lua_State *L)
     Road *r = vrsh_checkroad(L, 1);
     WelchSpec ws;
     int bands = welch_opts(L, 2, fn, r, &ws, NULL);
-    double *n = NULL, *Gl = NULL, *Gr = NULL, *Cr = NULL, *Ci = NULL;
+    size_t m = ws.seg / 2 + 1, cap = bands > 0 ? 64 * (size_t)bands : m;
+    /* the Lua-owned buffer first, so no Lua error can strike while the
+     * core's malloc'd arrays are alive */
+    double *buf = lua_newuserdatauv(L, 2 * (cap > m ? cap : m) * sizeof(double), 0);
+    double *n = NULL, *coh2 = NULL;
     char err[200];
-    double *buf = lua_newuserdatauv(L, 5 * (ws.seg / 2 + 1) * sizeof(double), 0);   /* before the mallocs */
-    size_t m = road_welch(r, &ws, &n, &Gl, &Gr, &Cr, &Ci, err, sizeof err);
-    if (!m) luaL_error(L, "%s: %s", fn, err);
-    memcpy(buf, n, m * sizeof(double)); memcpy(buf + m, Gl, m * sizeof(double));
-    memcpy(buf + 2 * m, Gr, m * sizeof(double)); memcpy(buf + 3 * m, Cr, m * sizeof(double));
-    memcpy(buf + 4 * m, Ci, m * sizeof(double));
-    free(n); free(Gl); free(Gr); free(Cr); free(Ci);
-    size_t cap = bands > 0 ? 64 * (size_t)bands : m, nb = m;
-    double *out = lua_newuserdatauv(L, 6 * cap * sizeof(double), 0);   /* n, Gl, Gr, Cr, Ci, coh2 */
-    if (bands > 0) {
-        for (int j = 1; j < 5; j++)
-            nb = psd_bands(m, buf, buf + j * m, buf[0], 0.5 / r->dx, bands, out, out + j * cap, cap);
-    } else memcpy(out, buf, 5 * m * sizeof(double));
-    for (size_t k = 0; k < nb; k++) {
-        double den = out[cap + k] * out[2 * cap + k];
-        out[5 * cap + k] = den > 0 ? (out[3 * cap + k] * out[3 * cap + k] + out[4 * cap + k] * out[4 * cap + k]) / den : 0.0;
-    }
-    lua_createtable(L, 0, 2);
-    pusharray(L, out, nb); lua_setfield(L, -2, "n");
-    pusharray(L, out + 5 * cap, nb); lua_setfield(L, -2, "coh2");
+    size_t nb = road_coherence(r, &ws, bands, &n, &coh2, err, sizeof err);
+    if (!nb) luaL_error(L, "%s: %s", fn, err);
+    memcpy(buf, n, nb * sizeof(double));
+    memcpy(buf + nb, coh2, nb * sizeof(double));
+    free(n); free(coh2);
+    lua_createtable(L, 0, 3);
+    pusharray(L, buf, nb); lua_setfield(L, -2, "n");
+    pusharray(L, buf + nb, nb); lua_setfield(L, -2, "coh2");
     setnum(L, "segment", (double)ws.seg * r->dx);
     return 1;
 }

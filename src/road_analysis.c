@@ -336,3 +336,35 @@ void road_stats(const Road *r, TrackStats st[2])
         st[t].mean = mean; st[t].min = mn; st[t].max = mx;
     }
 }
+
+size_t road_coherence(const Road *r, const WelchSpec *w, int per_octave, double **n, double **coh2,
+                      char *err, size_t errlen)
+{
+    double *f = NULL, *S[4] = { NULL, NULL, NULL, NULL }, *B[4] = { NULL, NULL, NULL, NULL };
+    size_t m = road_welch(r, w, &f, &S[0], &S[1], &S[2], &S[3], err, errlen);
+    if (!m) return 0;
+    size_t cap = per_octave > 0 ? 64 * (size_t)per_octave : m, nb = m;
+    double *on = malloc(cap * sizeof *on), *oc = malloc(cap * sizeof *oc);
+    int ok = on && oc;
+    for (int j = 0; j < 4 && ok; j++) ok = (B[j] = malloc(cap * sizeof *B[j])) != NULL;
+    if (ok) {
+        for (int j = 0; j < 4; j++) {
+            if (per_octave > 0) nb = psd_bands(m, f, S[j], f[0], 0.5 / r->dx, per_octave, on, B[j], cap);
+            else memcpy(B[j], S[j], m * sizeof *B[j]);
+        }
+        if (per_octave <= 0) memcpy(on, f, m * sizeof *on);
+        for (size_t k = 0; k < nb; k++) {
+            double den = B[0][k] * B[1][k];
+            oc[k] = den > 0 ? (B[2][k] * B[2][k] + B[3][k] * B[3][k]) / den : 0.0;
+        }
+    }
+    free(f);
+    for (int j = 0; j < 4; j++) { free(S[j]); free(B[j]); }
+    if (!ok) {
+        free(on); free(oc);
+        snprintf(err, errlen, "out of memory for the coherence");
+        return 0;
+    }
+    *n = on; *coh2 = oc;
+    return nb;
+}

@@ -32,6 +32,13 @@ size_t road_welch(const Road *r, const WelchSpec *w, double **n, double **Gl, do
 size_t psd_bands(size_t m, const double *n, const double *G, double lo, double hi,
                  int per_octave, double *nc, double *Gc, size_t cap);
 
+/* Squared coherence of the two tracks, |Glr|^2 / (Gl Gr), from the Welch
+ * spectra; with per_octave > 0 the four spectra are band-averaged first
+ * (psd_bands), then divided.  Arrays malloc'd into n and coh2; returns
+ * their length, 0 on error. */
+size_t road_coherence(const Road *r, const WelchSpec *w, int per_octave, double **n, double **coh2,
+                      char *err, size_t errlen);
+
 /* least-squares line log10 G = log10 Gd0 - w log10(n/n0) through points */
 int psd_fit(size_t m, const double *n, const double *G, double *Gd0, double *w);
 

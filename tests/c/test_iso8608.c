@@ -194,6 +194,25 @@ static void check_coherence(int model, const char *name)
     /* PSD of the mixed right track is still the ISO one */
     double v = var_of(r->h[1], r->n), want = sigma2_w2(256e-6, 0.011, 2.83);
     CHECK(fabs(v / want - 1) < 0.03, "%s: right variance ratio %.4f", name, v / want);
+    /* road_coherence: per bin the same ratio; banded, the ratio of the
+     * band-averaged spectra (not the average of the per-bin ratios) */
+    double *cn, *cc;
+    size_t mc = road_coherence(r, &ws, 0, &cn, &cc, err, sizeof err);
+    CHECK(mc == m, "%s: road_coherence bins %zu, Welch %zu", name, mc, m);
+    for (size_t k = 0; k < m && k < mc; k++) NEAR(cc[k], c2[k], 1e-12, 1e-14);
+    free(cn); free(cc);
+    size_t mb = road_coherence(r, &ws, 3, &cn, &cc, err, sizeof err);
+    double bn[128], bl[128], br[128], bre[128], bim[128];
+    size_t nb2 = psd_bands(m, n, Gl, n[0], 0.5 / r->dx, 3, bn, bl, 128);
+    psd_bands(m, n, Gr, n[0], 0.5 / r->dx, 3, bn, br, 128);
+    psd_bands(m, n, Cr, n[0], 0.5 / r->dx, 3, bn, bre, 128);
+    psd_bands(m, n, Ci, n[0], 0.5 / r->dx, 3, bn, bim, 128);
+    CHECK(mb == nb2 && mb > 10, "%s: banded coherence %zu bands, expected %zu", name, mb, nb2);
+    for (size_t k = 0; k < mb && k < nb2; k++) {
+        NEAR(cn[k], bn[k], 1e-15, 0);
+        NEAR(cc[k], (bre[k] * bre[k] + bim[k] * bim[k]) / (bl[k] * br[k]), 1e-12, 1e-14);
+    }
+    free(cn); free(cc);
     free(c2); free(tg); free(n); free(Gl); free(Gr); free(Cr); free(Ci);
     road_free(r);
 }
