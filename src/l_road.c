@@ -298,7 +298,7 @@ static int welch_opts(lua_State *L, int t, const char *fn, const Road *r, WelchS
     ws->overlap = vrsh_optnum(L, t, fn, "overlap", 0.5, 0.0, 0, 0.95, "");
     ws->window = vrsh_optchoice(L, t, fn, "window", "hann", windows);
     double bands = vrsh_optnum(L, t, fn, "bands", 0.0, 0.0, 0, 24.0, " per octave");
-    if (bands != floor(bands)) {                   /* 2.5 was cut to 2 without a word */
+    if (bands != floor(bands)) {                   /* not silently cut to a whole number */
         char b[32];
         luaL_error(L, "%s: option 'bands' must be a whole number of bands per octave (got %s)", fn,
                    vrsh_fmtnum(b, sizeof b, bands));
