@@ -13,6 +13,8 @@ local report = require "vrsh.report"
 local plot = require "vrsh.plot"
 local fmt = string.format
 
+local full = { passes = 200, length = 1000 }
+local quick = { passes = 20, length = 200 }
 local usage = [[
 usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--workers=N]
   DIR         output directory (default results/fleet)
@@ -21,31 +23,9 @@ usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--wor
   --length=M  road length in m (default 1000)
   --workers=N worker threads (default: every core)]]
 
-local function options(argv)
-  local dir, isquick, passes, length, workers
-  for i = 1, #(argv or {}) do
-    local a = argv[i]
-    if a == "--quick" then isquick = true
-    elseif a:match("^%-%-passes=") then passes = paper.number_option("fleet", a, true, 2)
-    elseif a:match("^%-%-length=") then length = paper.number_option("fleet", a, false, 100)
-    elseif a:match("^%-%-workers=") then workers = paper.number_option("fleet", a, true, 1)
-    elseif a == "-h" or a == "--help" then print(usage); os.exit(0)
-    elseif a:sub(1, 1) == "-" then error(fmt("fleet: unknown option '%s'\n%s", a, usage), 0)
-    elseif dir == nil then dir = a
-    else error(fmt("fleet: more than one output directory ('%s', '%s')", dir, a), 0) end
-  end
-  local cfg = { passes = passes or (isquick and 20 or 200), length = length or (isquick and 200 or 1000),
-    quick = isquick or false, workers = workers, dir = dir or "results/fleet",
-    formats = isquick and { "png" } or { "png", "svg" } }
-  paper.mkdir(cfg.dir, "fleet")
-  return cfg
-end
-
-local ok, cfg = pcall(options, arg)
-if not ok then
-  io.stderr:write("vrsh: ", tostring(cfg), "\n")
-  os.exit(2)
-end
+local cfg = require("vrsh.scenario").options("fleet", arg, {
+  full = full, quick = quick, usage = usage,
+  numbers = { passes = { integer = true, min = 2 }, length = { integer = false, min = 100 } } })
 local wall0 = paper.now()
 
 local r = road.iso8608 { class = "C", length = cfg.length, seed = 1 }

@@ -29,32 +29,9 @@ usage: vrsh scenarios/vehicles.lua [DIR] [--quick] [--seeds=N] [--length=M] [--w
   --length=M  road length of each run in m (default 500)
   --workers=N worker threads (default: every core)]]
 
-local function options(argv)
-  local dir, isquick, seeds, length, workers
-  for i = 1, #(argv or {}) do
-    local a = argv[i]
-    if a == "--quick" then isquick = true
-    elseif a:match("^%-%-seeds=") then seeds = paper.number_option("vehicles", a, true, 1)
-    elseif a:match("^%-%-length=") then length = paper.number_option("vehicles", a, false, 100)
-    elseif a:match("^%-%-workers=") then workers = paper.number_option("vehicles", a, true, 1)
-    elseif a == "-h" or a == "--help" then print(usage); os.exit(0)
-    elseif a:sub(1, 1) == "-" then error(fmt("vehicles: unknown option '%s'\n%s", a, usage), 0)
-    elseif dir == nil then dir = a
-    else error(fmt("vehicles: more than one output directory ('%s', '%s')", dir, a), 0) end
-  end
-  local base = isquick and quick or full
-  local cfg = { length = length or base.length, seeds = seeds or base.seeds, classes = base.classes,
-    speeds = base.speeds, quick = isquick or false, workers = workers, dir = dir or "results/vehicles",
-    formats = isquick and { "png" } or { "png", "svg" } }
-  paper.mkdir(cfg.dir, "vehicles")
-  return cfg
-end
-
-local ok, cfg = pcall(options, arg)
-if not ok then
-  io.stderr:write("vrsh: ", tostring(cfg), "\n")
-  os.exit(2)
-end
+local cfg = require("vrsh.scenario").options("vehicles", arg, {
+  full = full, quick = quick, usage = usage,
+  numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
 
 -- The runs -----------------------------------------------------------------------
 
