@@ -39,4 +39,11 @@ int vrsh_interrupted_call(void);
 const char *vrsh_embedded(const char *name, size_t *len);
 const char *vrsh_embedded_name(int i);
 
+/* l_signals.c: sets the SIGINT handler: each Ctrl-C sets the core's flag
+ * (interrupt.h) and calls notify (which must be async-signal-safe; the host
+ * uses it to set a Lua hook); Ctrl-C never ends vrsh.  At a terminal, Ctrl-\
+ * (SIGQUIT) is the hard stop: the terminal is restored and vrsh dies of the
+ * signal. */
+void vrsh_interrupt_install(void (*notify)(void));
+
 #endif

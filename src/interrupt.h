@@ -10,15 +10,10 @@ extern volatile sig_atomic_t vrsh_interrupt_flag;
 
 static inline int vrsh_interrupted(void) { return vrsh_interrupt_flag != 0; }
 
-/* Host side (main.c, l_repl.c).  vrsh_interrupt_install sets the SIGINT
- * handler: each Ctrl-C sets the flag and calls notify (which must be
- * async-signal-safe; the host uses it to set a Lua hook); Ctrl-C never ends
- * vrsh.  At a terminal, Ctrl-\ (SIGQUIT) is the hard stop: the terminal is
- * restored and vrsh dies of the signal.
- * vrsh_interrupt_clear resets the flag once an interrupt has been delivered
+/* vrsh_interrupt_clear resets the flag once an interrupt has been delivered
  * (after a top-level command, at the prompt); a Ctrl-C that arrives before
- * a command starts interrupts that command. */
-void vrsh_interrupt_install(void (*notify)(void));
+ * a command starts interrupts that command.  The handler that sets the flag
+ * is the host's (vrsh_interrupt_install, host.h). */
 void vrsh_interrupt_clear(void);
 
 #endif
