@@ -50,59 +50,50 @@ else
     kill -KILL "$pid"; pid=
 fi
 
+# interrupted_write NAME SCRIPT FILE SIGNAL-TEXT [SECONDS]: SCRIPT writes
+# SIGNAL-TEXT to stderr, then writes FILE (arg[1]) with its line 3; SIGINT
+# while it writes must end it with "SCRIPT:3: interrupted", exit 1, within
+# 2 s, leaving neither FILE nor its temp file
+interrupted_write() {
+    local name=$1 script=$2 file=$3 text=$4 rc t0 err
+    "$VRSH" -q "$tmp/$script" "$tmp/$file" >"$tmp/out" 2>"$tmp/err" &
+    pid=$!
+    if wait_for "$tmp/err" "$text" "${5:-20}"; then
+        sleep 0.3; kill -INT "$pid"
+        t0=$SECONDS
+        wait "$pid"; rc=$?; pid=
+        err=$(cat "$tmp/err")
+        if [ $rc -eq 1 ] && [[ $err == *"$script:3: interrupted"* ]] && [ ! -e "$tmp/$file" ] \
+            && [ -z "$(ls "$tmp" | grep -F "$file.tmp")" ] && [ $((SECONDS - t0)) -le 2 ]; then
+            pass "$name"
+        else
+            fail "$name" "rc=$rc err=[$err] files=[$(ls "$tmp")]"
+        fi
+    else
+        fail "$name" "the script did not start: $(cat "$tmp/err")"
+        kill -KILL "$pid"; pid=
+    fi
+}
+
 # ---- script mode: SIGINT while road:save writes a long text profile (200 km
-# at 5 cm: 4e6 lines, seconds of writing) stops it; no file or temp file left
+# at 5 cm: 4e6 lines, seconds of writing) stops it
 cat >"$tmp/save.lua" <<'LUA'
 local r = road.iso8608{class = "C", length = 200000, dx = 0.05, seed = 1}
 io.stderr:write("saving\n")
 r:save(arg[1])
 print("not reached")
 LUA
-"$VRSH" -q "$tmp/save.lua" "$tmp/road.csv" >"$tmp/out" 2>"$tmp/err" &
-pid=$!
-name="interrupt: SIGINT stops road:save, no file left"
-if wait_for "$tmp/err" saving 120; then
-    sleep 0.3; kill -INT "$pid"
-    t0=$SECONDS
-    wait "$pid"; rc=$?; pid=
-    err=$(cat "$tmp/err")
-    if [ $rc -eq 1 ] && [[ $err == *"save.lua:3: interrupted"* ]] && [ ! -e "$tmp/road.csv" ] \
-        && [ -z "$(ls "$tmp" | grep 'road.csv.tmp')" ] && [ $((SECONDS - t0)) -le 2 ]; then
-        pass "$name"
-    else
-        fail "$name" "rc=$rc err=[$err] files=[$(ls "$tmp")]"
-    fi
-else
-    fail "$name" "the script did not start: $(cat "$tmp/err")"
-    kill -KILL "$pid"; pid=
-fi
+interrupted_write "interrupt: SIGINT stops road:save, no file left" save.lua road.csv saving 120
 
 # ---- script mode: SIGINT while result:csv writes a long record (600 s: ~3 s
-# of writing) stops it; neither the file nor its temp file is left
+# of writing) stops it
 cat >"$tmp/csv.lua" <<'LUA'
 local res = simulate(truck.new(), nil, {speed = 72, duration = 600})
 io.stderr:write("writing\n")
 res:csv(arg[1])
 print("not reached")
 LUA
-"$VRSH" -q "$tmp/csv.lua" "$tmp/rec.csv" >"$tmp/out" 2>"$tmp/err" &
-pid=$!
-name="interrupt: SIGINT stops result:csv, no file left"
-if wait_for "$tmp/err" writing; then
-    sleep 0.3; kill -INT "$pid"
-    t0=$SECONDS
-    wait "$pid"; rc=$?; pid=
-    err=$(cat "$tmp/err")
-    if [ $rc -eq 1 ] && [[ $err == *"csv.lua:3: interrupted"* ]] && [ ! -e "$tmp/rec.csv" ] \
-        && [ -z "$(ls "$tmp" | grep 'rec.csv.tmp')" ] && [ $((SECONDS - t0)) -le 2 ]; then
-        pass "$name"
-    else
-        fail "$name" "rc=$rc err=[$err] files=[$(ls "$tmp")]"
-    fi
-else
-    fail "$name" "the script did not start: $(cat "$tmp/err")"
-    kill -KILL "$pid"; pid=
-fi
+interrupted_write "interrupt: SIGINT stops result:csv, no file left" csv.lua rec.csv writing
 
 # ---- start-up: a SIGINT that arrives before the first command runs is not
 # dropped (as in lua.c).  A big script takes ~0.5 s to compile, outside any
