@@ -100,10 +100,11 @@ function M.options(argv, name)
   return cfg
 end
 
--- M.cli(arg, name) -> cfg: M.options for a scenario's command line; a usage
--- error prints the message and the usage on stderr and exits with status 2
-function M.cli(argv, name)
-  local ok, cfg = pcall(M.options, argv, name)
+-- M.cli(arg, name [, parse]) -> cfg: parse (default M.options) of a
+-- scenario's command line; a usage error prints the message and the usage
+-- on stderr and exits with status 2
+function M.cli(argv, name, parse)
+  local ok, cfg = pcall(parse or M.options, argv, name)
   if not ok then
     io.stderr:write("vrsh: ", tostring(cfg), "\n")
     os.exit(2)

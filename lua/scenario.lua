@@ -39,12 +39,7 @@ local function parse(name, argv, spec)
 end
 
 function M.options(name, argv, spec)
-  local ok, cfg = pcall(parse, name, argv, spec)
-  if not ok then
-    io.stderr:write("vrsh: ", tostring(cfg), "\n")
-    os.exit(2)
-  end
-  return cfg
+  return paper.cli(argv, name, function(a, n) return parse(n, a, spec) end)
 end
 
 return M

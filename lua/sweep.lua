@@ -58,6 +58,7 @@ local function mean_sd(xs)
   for i = 1, n do q = q + (xs[i] - m) ^ 2 end
   return m, math.sqrt(q / (n - 1))
 end
+M.mean_sd = mean_sd
 
 -- run a list of jobs {truck=, road=, speed=, ...} -> results, in order
 -- A job's error is the sweep's: "sweep.run: simulate_batch: job 3: ...", without

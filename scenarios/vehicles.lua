@@ -72,15 +72,7 @@ local results = simulate_batch(jobs, { workers = cfg.workers, label = "vehicles"
 
 -- Tables -----------------------------------------------------------------------
 
-local function mean_sd(xs)
-  local n, s = #xs, 0
-  for i = 1, n do s = s + xs[i] end
-  local m = s / n
-  if n < 2 then return m, 0.0 end
-  local q = 0
-  for i = 1, n do q = q + (xs[i] - m) ^ 2 end
-  return m, math.sqrt(q / (n - 1))
-end
+local mean_sd = require("vrsh.sweep").mean_sd
 
 local rows, axle_rows, maxaxles = {}, {}, 0
 for _, grp in ipairs(groups) do
