@@ -5,7 +5,7 @@
  * t = j*out_dt; for RK4 a sample on the step grid uses the state there, and
  * one between grid points is reached by a separate partial RK4 step from the
  * last grid point, which leaves the trajectory itself unchanged. */
-#include "sim.h"
+#include "sim_run.h"
 #include "stability.h"
 #include "interrupt.h"
 #include <math.h>
@@ -59,33 +59,7 @@ void sim_result_free(SimResult *res)
     memset(r, 0, sizeof *r);
 }
 
-/* per-run working state: everything the loop touches, on the caller's stack */
-/* a point's vertical acceleration: sum of coef * (second derivative of dof) */
-typedef struct PointRow {
-    int n, dof[3];
-    double coef[3];
-    double sa2, sw2, sw4, peak;   /* sums of a^2, aw^2, aw^4; max |a| */
-    WkFilter wk;
-} PointRow;
-
-typedef struct Run {
-    const Model *m;
-    int n, ntyre, nsusp;       /* state size, tyres, suspension links */
-    Metrics met;
-    SimRecord *rec;
-    int record;
-    long nrhs;
-    const double *y0;          /* initial state, or NULL: at rest */
-    void (*on_sample)(void *ctx, double t, const double *FT, const double *D, const double *y);
-    void *sample_ctx;
-    size_t stride, nsamp;      /* samples per recorded row; samples taken */
-    int npoint;
-    PointRow pt[SIM_MAXPOINT];
-    const SimOptions *o;       /* for the progress callback */
-    const SimResult *res;
-} Run;
-
-static int record_row(SimRecord *r, const Run *run, double t, const double *FT, const double *D, const double *y,
+static int record_row(SimRecord *r, const SimRun *s, double t, const double *FT, const double *D, const double *y,
                       const double *acc)
 {
     size_t ncol = (size_t)r->ncol;
@@ -109,25 +83,26 @@ static int record_row(SimRecord *r, const Run *run, double t, const double *FT, 
         r->nchunks++;
     }
     double *row = r->chunk[r->n / r->chunk_rows] + (r->n % r->chunk_rows) * ncol;
+    int npoint = s->res->npoint;
     row[0] = t;
-    memcpy(row + 1, FT, (size_t)run->ntyre * sizeof(double));
-    memcpy(row + 1 + run->ntyre, D, (size_t)run->nsusp * sizeof(double));
-    memcpy(row + 1 + run->ntyre + run->nsusp, y, (size_t)(run->n / 2) * sizeof(double));
-    if (run->npoint) memcpy(row + 1 + run->ntyre + run->nsusp + run->n / 2, acc, (size_t)run->npoint * sizeof(double));
+    memcpy(row + 1, FT, (size_t)s->ntyre * sizeof(double));
+    memcpy(row + 1 + s->ntyre, D, (size_t)s->nsusp * sizeof(double));
+    memcpy(row + 1 + s->ntyre + s->nsusp, y, (size_t)(s->n / 2) * sizeof(double));
+    if (npoint) memcpy(row + 1 + s->ntyre + s->nsusp + s->n / 2, acc, (size_t)npoint * sizeof(double));
     r->n++;
     return 0;
 }
 
 /* one sample: y the state, dy its derivative (the accelerations are its
  * second half) */
-static int take_sample(Run *run, double t, const double *FT, const double *D, const double *y, const double *dy)
+static int take_sample(SimRun *s, double t, const double *FT, const double *D, const double *y, const double *dy)
 {
     double acc[SIM_MAXPOINT];
-    const double *ddq = dy + run->n / 2;
-    metrics_add(&run->met, FT, D);
-    if (run->on_sample) run->on_sample(run->sample_ctx, t, FT, D, y);
-    for (int p = 0; p < run->npoint; p++) {
-        PointRow *pr = &run->pt[p];
+    const double *ddq = dy + s->n / 2;
+    metrics_add(&s->met, FT, D);
+    if (s->o->on_sample) s->o->on_sample(s->o->sample_ctx, t, FT, D, y);
+    for (int p = 0; p < s->res->npoint; p++) {
+        PointRow *pr = &s->pt[p];
         double a = 0.0;
         for (int k = 0; k < pr->n; k++) a += pr->coef[k] * ddq[pr->dof[k]];
         double aw = comfort_wk_step(&pr->wk, a), aw2 = aw * aw;
@@ -137,48 +112,55 @@ static int take_sample(Run *run, double t, const double *FT, const double *D, co
         if (fabs(a) > pr->peak) pr->peak = fabs(a);
         acc[p] = a;
     }
-    if (run->record && run->nsamp % run->stride == 0 && record_row(run->rec, run, t, FT, D, y, acc) != 0)
+    if (s->o->record && s->nsamp % s->stride == 0 && record_row(&s->res->rec, s, t, FT, D, y, acc) != 0) {
+        snprintf(s->err, s->errlen, "out of memory for the record");
         return SIM_ENOMEM;
-    run->nsamp++;
+    }
+    s->nsamp++;
     return SIM_OK;
 }
 
 /* the progress callback, if any: non-zero stops the run */
-static int progress(const Run *run, double t, char *err, size_t errlen)
+static int progress(const SimRun *s, double t)
 {
-    if (!run->o->progress || run->o->progress(run->o->progress_ctx, run->res, t) == 0) return SIM_OK;
-    snprintf(err, errlen, "stopped at t = %.6g s", t);
+    if (!s->o->progress || s->o->progress(s->o->progress_ctx, s->res, t) == 0) return SIM_OK;
+    snprintf(s->err, s->errlen, "stopped at t = %.6g s", t);
     return SIM_EINTR;
 }
 
-/* first bad coordinate of y, or -1 */
-static int bad_state(const double *y, int N)
+/* after an accepted step to t: a bad coordinate of y ends the run with a
+ * blow-up; every POLL_EVERY steps Ctrl-C, every PROGRESS_EVERY the progress
+ * callback */
+static int stepped(SimRun *s, long steps, double t, const double *y)
 {
-    for (int i = 0; i < N; i++)
-        if (!(fabs(y[i]) <= BLOWUP)) return i;
-    return -1;
+    for (int i = 0; i < s->n; i++)
+        if (!(fabs(y[i]) <= BLOWUP)) {
+            const Vehicle *v = s->m.veh;
+            char name[2 * VEH_NAMELEN];
+            vehicle_dof_name(v, i % v->ndof, name, sizeof name);
+            snprintf(s->err, s->errlen, "numerical blow-up at t = %.6g s: %s%s is %g "
+                     "(try a smaller dt or an adaptive method)",
+                     t, i >= v->ndof ? "the rate of " : "", name, y[i]);
+            return SIM_EBLOWUP;
+        }
+    if (steps % POLL_EVERY == 0 && vrsh_interrupted()) {
+        snprintf(s->err, s->errlen, "interrupted at t = %.6g s", t);
+        return SIM_EINTR;
+    }
+    if (steps % PROGRESS_EVERY == 0) return progress(s, t);
+    return SIM_OK;
 }
 
-static int blowup(const Vehicle *v, int i, double t, const double *y, char *err, size_t errlen)
-{
-    char name[2 * VEH_NAMELEN];
-    vehicle_dof_name(v, i % v->ndof, name, sizeof name);
-    snprintf(err, errlen, "numerical blow-up at t = %.6g s: %s%s is %g "
-             "(try a smaller dt or an adaptive method)",
-             t, i >= v->ndof ? "the rate of " : "", name, y[i]);
-    return SIM_EBLOWUP;
-}
-
-/* one classic RK4 step of length h from (t, y) with k1 = f(t, y) given;
+/* one classic RK4 step of length h from y with k1 = f(t, y) given;
  * mid and end: the road at t + h/2 and t + h (the two midpoint stages share
  * one road evaluation, and the last stage's is the next step's first) */
-static void rk4_step_road(Run *run, double h, const double *y, const double *k1,
+static void rk4_step_road(SimRun *s, double h, const double *y, const double *k1,
                           const ModelRoad *mid, const ModelRoad *end, double *out)
 {
-    const int N = run->n;
+    const int N = s->n;
     double yt[VEH_MAXSTATE], k2[VEH_MAXSTATE], k3[VEH_MAXSTATE], k4[VEH_MAXSTATE];
     if (N <= 0 || N > VEH_MAXSTATE) return;     /* never: a vehicle has 2..VEH_MAXSTATE states */
-    const Model *m = run->m;
+    const Model *m = &s->m;
     double h2 = 0.5 * h;
     /* N is even (positions and rates): two at a time, no remainder loop */
     for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h2 * k1[i]; yt[i + 1] = y[i + 1] + h2 * k1[i + 1]; }
@@ -192,135 +174,142 @@ static void rk4_step_road(Run *run, double h, const double *y, const double *k1,
         out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         out[i + 1] = y[i + 1] + h6 * (k1[i + 1] + 2.0 * (k2[i + 1] + k3[i + 1]) + k4[i + 1]);
     }
-    run->nrhs += 3;
+    s->res->nrhs += 3;
 }
 
-static void rk4_step(Run *run, double t, double h, const double *y, const double *k1, double *out)
+void sim_rk4_start(SimRun *s, double *y)
 {
-    ModelRoad mid, end;
-    model_road(run->m, t + 0.5 * h, &mid);
-    model_road(run->m, t + h, &end);
-    rk4_step_road(run, h, y, k1, &mid, &end, out);
+    memset(y, 0, (size_t)s->n * sizeof y[0]);
+    if (s->o->y0) memcpy(y, s->o->y0, (size_t)s->n * sizeof y[0]);
+    s->t = 0.0;
+    s->k = 0;
+    s->j = s->j0;
+    s->ts = (double)s->j * s->res->out_dt;
 }
 
-static int run_rk4(Run *run, double dt, double out_dt, size_t j0, size_t j1, SimResult *res,
-                   char *err, size_t errlen)
+/* samples in [t, t + dt): on the grid point, or by a partial step from it
+ * (which leaves the trajectory itself unchanged) */
+int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *FT, const double *D, int *over)
 {
-    const Model *m = run->m;
-    const int N = run->n;
-    double y[VEH_MAXSTATE] = { 0 }, k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-    if (run->y0) memcpy(y, run->y0, (size_t)N * sizeof y[0]);
-    double t = 0.0, eps = 1e-9 * fmin(dt, out_dt);
-    long k = 0;
-    size_t j = j0;
-    double ts = (double)j * out_dt;
-    ModelRoad road[2], mid, *now = &road[0], *end = &road[1];
-    model_road(m, t, now);
-    for (;;) {
-        model_rhs_road(m, now, y, k1, FT, D);
-        run->nrhs++;
-        /* samples in [t, t + dt): on the grid point, or by a partial step */
-        while (j <= j1 && ts < t + dt - eps) {
-            int st;
-            if (ts <= t + eps) st = take_sample(run, ts, FT, D, y, k1);
-            else {
-                double ya[VEH_MAXSTATE], dya[VEH_MAXSTATE], FTa[VEH_MAXTYRE], Da[VEH_MAXLINK];
-                rk4_step(run, t, ts - t, y, k1, ya);
-                model_rhs(m, ts, ya, dya, FTa, Da);
-                run->nrhs++;
-                st = take_sample(run, ts, FTa, Da, ya, dya);
-            }
-            if (st != SIM_OK) { snprintf(err, errlen, "out of memory for the record"); return st; }
-            j++;
-            ts = (double)j * out_dt;
+    const double t = s->t, dt = s->dt, eps = s->eps;
+    while (s->j <= s->j1 && s->ts < t + dt - eps) {
+        int st;
+        double ts = s->ts;
+        if (ts <= t + eps) st = take_sample(s, ts, FT, D, y, k1);
+        else {
+            double ya[VEH_MAXSTATE], dya[VEH_MAXSTATE], FTa[VEH_MAXTYRE], Da[VEH_MAXLINK];
+            ModelRoad mid, end;
+            model_road(&s->m, t + 0.5 * (ts - t), &mid);
+            model_road(&s->m, t + (ts - t), &end);
+            rk4_step_road(s, ts - t, y, k1, &mid, &end, ya);
+            model_rhs(&s->m, ts, ya, dya, FTa, Da);
+            s->res->nrhs++;
+            st = take_sample(s, ts, FTa, Da, ya, dya);
         }
-        if (j > j1) break;
+        if (st != SIM_OK) return st;
+        s->j++;
+        s->ts = (double)s->j * s->res->out_dt;
+    }
+    *over = s->j > s->j1;
+    return SIM_OK;
+}
+
+int sim_rk4_stepped(SimRun *s, const double *y)
+{
+    s->t = sim_rk4_next_t(s);
+    s->k++;
+    s->res->steps++;
+    return stepped(s, s->k, s->t, y);
+}
+
+static int run_rk4(SimRun *s)
+{
+    const Model *m = &s->m;
+    const int N = s->n;
+    const double dt = s->dt;
+    double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    ModelRoad road[2], mid, *now = &road[0], *end = &road[1];
+    sim_rk4_start(s, y);
+    model_road(m, s->t, now);
+    for (;;) {
+        int st, over;
+        model_rhs_road(m, now, y, k1, FT, D);
+        s->res->nrhs++;
+        if ((st = sim_rk4_samples(s, y, k1, FT, D, &over)) != SIM_OK) return st;
+        if (over) break;
         /* the last stage runs at t + dt, the next step starts at (k+1) dt: the
          * same road when the two round alike (2 steps in 3 at dt = 1 ms; callgrind) */
-        double tn = (double)(k + 1) * dt;
+        double t = s->t, tn = sim_rk4_next_t(s);
         model_road(m, t + 0.5 * dt, &mid);
         model_road(m, t + dt, end);
-        rk4_step_road(run, dt, y, k1, &mid, end, yn);
+        rk4_step_road(s, dt, y, k1, &mid, end, yn);
         memcpy(y, yn, (size_t)N * sizeof y[0]);
-        k++;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
-        t = tn;
-        res->steps++;
-        int bad = bad_state(y, N);
-        if (bad >= 0) return blowup(m->veh, bad, t, y, err, errlen);
-        if (k % POLL_EVERY == 0 && vrsh_interrupted()) {
-            snprintf(err, errlen, "interrupted at t = %.6g s", t);
-            return SIM_EINTR;
-        }
-        if (k % PROGRESS_EVERY == 0 && progress(run, t, err, errlen) != SIM_OK) return SIM_EINTR;
+        if ((st = sim_rk4_stepped(s, y)) != SIM_OK) return st;
     }
     return SIM_OK;
 }
 
 static int gsl_rhs(double t, const double y[], double dydt[], void *params)
 {
-    Run *run = params;
-    model_rhs(run->m, t, y, dydt, NULL, NULL);
-    run->nrhs++;
+    SimRun *s = params;
+    model_rhs(&s->m, t, y, dydt, NULL, NULL);
+    s->res->nrhs++;
     return GSL_SUCCESS;
 }
 
 static void errors_off(void) { gsl_set_error_handler_off(); }
 
-static int run_adaptive(Run *run, int method, double h, double rtol, double atol, double out_dt,
-                        size_t j0, size_t j1, SimResult *res, char *err, size_t errlen)
+static int run_adaptive(SimRun *s)
 {
     static pthread_once_t once = PTHREAD_ONCE_INIT;
     pthread_once(&once, errors_off);
+    const int method = s->o->method;
+    const double rtol = s->o->rtol, atol = s->o->atol, out_dt = s->res->out_dt;
+    double h = s->dt;
     const gsl_odeiv2_step_type *type = method == SIM_RKF45 ? gsl_odeiv2_step_rkf45
                                      : method == SIM_RKCK ? gsl_odeiv2_step_rkck
                                      : gsl_odeiv2_step_rk8pd;
-    const size_t N = (size_t)run->n;
-    gsl_odeiv2_system sys = { gsl_rhs, NULL, N, run };
-    gsl_odeiv2_step *s = gsl_odeiv2_step_alloc(type, N);
+    const size_t N = (size_t)s->n;
+    gsl_odeiv2_system sys = { gsl_rhs, NULL, N, s };
+    gsl_odeiv2_step *gs_step = gsl_odeiv2_step_alloc(type, N);
     gsl_odeiv2_control *c = gsl_odeiv2_control_y_new(atol, rtol);
     gsl_odeiv2_evolve *e = gsl_odeiv2_evolve_alloc(N);
     int st = SIM_OK;
-    if (!s || !c || !e) { snprintf(err, errlen, "out of memory for the stepper"); st = SIM_ENOMEM; goto done; }
+    if (!gs_step || !c || !e) { snprintf(s->err, s->errlen, "out of memory for the stepper"); st = SIM_ENOMEM; goto done; }
     double y[VEH_MAXSTATE] = { 0 }, dy[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK], t = 0.0;
-    if (run->y0) memcpy(y, run->y0, N * sizeof y[0]);
-    for (size_t j = j0; j <= j1; j++) {
+    if (s->o->y0) memcpy(y, s->o->y0, N * sizeof y[0]);
+    for (size_t j = s->j0; j <= s->j1; j++) {
         double ts = (double)j * out_dt;
         while (t < ts) {
-            int gs = gsl_odeiv2_evolve_apply(e, c, s, &sys, &t, ts, &h, y);
+            int gs = gsl_odeiv2_evolve_apply(e, c, gs_step, &sys, &t, ts, &h, y);
             /* a tyre touching down is a jump in the force: steps may get
              * tiny there, so only a step lost in the rounding of t fails */
             if (gs != GSL_SUCCESS || !(h > 1e-15 * (1.0 + t))) {
-                snprintf(err, errlen, "the %s stepper failed at t = %.6g s (%s, step %g s) "
+                snprintf(s->err, s->errlen, "the %s stepper failed at t = %.6g s (%s, step %g s) "
                          "with rtol %g, atol %g", sim_method_names[method], t,
                          gs != GSL_SUCCESS ? gsl_strerror(gs) : "step too small", h, rtol, atol);
                 st = SIM_ETOL;
                 goto done;
             }
-            res->steps++;
-            int bad = bad_state(y, run->n);
-            if (bad >= 0) { st = blowup(run->m->veh, bad, t, y, err, errlen); goto done; }
-            if (res->steps % POLL_EVERY == 0 && vrsh_interrupted()) {
-                snprintf(err, errlen, "interrupted at t = %.6g s", t);
-                st = SIM_EINTR;
-                goto done;
-            }
-            if (res->steps % PROGRESS_EVERY == 0 && (st = progress(run, t, err, errlen)) != SIM_OK) goto done;
+            s->res->steps++;
+            if ((st = stepped(s, s->res->steps, t, y)) != SIM_OK) goto done;
         }
-        model_rhs(run->m, ts, y, dy, FT, D);
-        run->nrhs++;
-        if (take_sample(run, ts, FT, D, y, dy) != SIM_OK) {
-            snprintf(err, errlen, "out of memory for the record");
-            st = SIM_ENOMEM;
-            goto done;
-        }
+        model_rhs(&s->m, ts, y, dy, FT, D);
+        s->res->nrhs++;
+        if ((st = take_sample(s, ts, FT, D, y, dy)) != SIM_OK) goto done;
     }
 done:
     if (e) gsl_odeiv2_evolve_free(e);
     if (c) gsl_odeiv2_control_free(c);
-    if (s) gsl_odeiv2_step_free(s);
+    if (gs_step) gsl_odeiv2_step_free(gs_step);
     return st;
+}
+
+int sim_integrate(SimRun *s)
+{
+    return s->o->method == SIM_RK4 ? run_rk4(s) : run_adaptive(s);
 }
 
 /* flat (0 on both tracks) over the first SIM_EVENT_LEAD metres and not
@@ -431,12 +420,16 @@ static int invalid(char *err, size_t errlen, const char *opt, const char *rule, 
     return SIM_EINVAL;
 }
 
-int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *res,
-            char *err, size_t errlen)
+int sim_begin(SimRun *s, const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *res,
+              char *err, size_t errlen)
 {
     memset(res, 0, sizeof *res);
-    Model m;
-    model_init(&m, veh, r, o->speed);
+    memset(s, 0, sizeof *s);
+    model_init(&s->m, veh, r, o->speed);
+    s->o = o;
+    s->res = res;
+    s->err = err;
+    s->errlen = errlen;
     double v = o->speed;
     if (!(v > 0.0) || !isfinite(v)) return invalid(err, errlen, "speed", "> 0 m/s", v);
     if (o->method < 0 || o->method >= SIM_NMETHODS) {
@@ -541,10 +534,11 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
         }
         stride = (size_t)k;
     }
-    Run run = { &m, veh->nstate, veh->ntyre, veh->nsusp, { 0 }, &res->rec, o->record, 0, o->y0,
-                o->on_sample, o->sample_ctx, stride, 0, 0, { { 0 } }, o, res };
-    if (resolve_points(veh, o, res, run.pt, 1.0 / o->out_dt, err, errlen) != 0) return SIM_EINVAL;
-    run.npoint = res->npoint;
+    s->n = veh->nstate;
+    s->ntyre = veh->ntyre;
+    s->nsusp = veh->nsusp;
+    s->stride = stride;
+    if (resolve_points(veh, o, res, s->pt, 1.0 / o->out_dt, err, errlen) != 0) return SIM_EINVAL;
     int ncol = vehicle_ncol(veh) + res->npoint;
     double rows = floor((jf1 - jf0) / (double)stride) + 1;
     double need = rows * (double)((size_t)ncol * sizeof(double));
@@ -579,42 +573,54 @@ int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *r
     /* one block: wheels, axles, then the suspension entries */
     size_t nfs = (size_t)(veh->ntyre + veh->naxle);
     res->wheel = calloc(nfs * sizeof(ForceStats) + (size_t)veh->nsusp * sizeof(SuspStats) + 1, 1);
-    if (!res->wheel || metrics_init(&run.met, veh) != 0) {
+    if (!res->wheel || metrics_init(&s->met, veh) != 0) {
         sim_result_free(res);
+        metrics_free(&s->met);
         snprintf(err, errlen, "out of memory for the statistics");
         return SIM_ENOMEM;
     }
     res->axle = res->wheel + veh->ntyre;
     res->susp = (SuspStats *)(void *)(res->wheel + nfs);
-    int st = o->method == SIM_RK4
-        ? run_rk4(&run, dt, o->out_dt, j0, j1, res, err, errlen)
-        : run_adaptive(&run, o->method, dt, o->rtol, o->atol, o->out_dt, j0, j1, res, err, errlen);
+    s->dt = dt;
+    s->eps = 1e-9 * fmin(dt, o->out_dt);
+    s->j0 = j0;
+    s->j1 = j1;
+    return SIM_OK;
+}
+
+int sim_end(SimRun *s, int st)
+{
+    const SimOptions *o = s->o;
+    SimResult *res = s->res;
     if (st == SIM_OK) {
-        metrics_result(&run.met, res->wheel, res->axle, res->susp);
+        metrics_result(&s->met, res->wheel, res->axle, res->susp);
         for (int p = 0; p < res->npoint; p++) {
-            const PointRow *pr = &run.pt[p];
-            double n = (double)run.nsamp;
+            const PointRow *pr = &s->pt[p];
+            double n = (double)s->nsamp;
             res->pstat[p].rms = n > 0 ? sqrt(pr->sa2 / n) : NAN;
             res->pstat[p].aw = n > 0 ? sqrt(pr->sw2 / n) : NAN;
             res->pstat[p].peak = n > 0 ? pr->peak : NAN;
             res->pstat[p].vdv = n > 0 ? pow(pr->sw4 * o->out_dt, 0.25) : NAN;
         }
-        res->speed = v;
-        res->warmup = warm;
-        res->duration = tend;
-        res->distance = v * tend;
-        res->t_first = (double)j0 * o->out_dt;
-        res->t_last = (double)j1 * o->out_dt;
-        res->samples = run.met.n;
-        res->nrhs = run.nrhs;
+        res->t_first = (double)s->j0 * o->out_dt;
+        res->t_last = (double)s->j1 * o->out_dt;
+        res->samples = s->met.n;
         res->method = o->method;
-        res->dt = dt;
+        res->dt = s->dt;
         res->rtol = o->rtol;
         res->atol = o->atol;
-        res->out_dt = o->out_dt;
     } else {
         sim_result_free(res);
     }
-    metrics_free(&run.met);
+    metrics_free(&s->met);
     return st;
+}
+
+int sim_run(const Vehicle *veh, const Road *r, const SimOptions *o, SimResult *res,
+            char *err, size_t errlen)
+{
+    SimRun s;
+    int st = sim_begin(&s, veh, r, o, res, err, errlen);
+    if (st != SIM_OK) return st;
+    return sim_end(&s, sim_integrate(&s));
 }

@@ -1,0 +1,64 @@
+/* lanes.h — the right-hand side of LANES runs at once, in structure-of-arrays
+ * form: every quantity is a vector of one value per lane (GCC vector
+ * extensions; the AVX2 build of the hot functions is chosen at run time for
+ * CPUs that have it).  The runs of one set of lanes share a layout -- the
+ * same bodies, links and tyres, compiled into the same rows (lanes_compatible)
+ * -- but each lane has its own parameters, road and speed.  Every lane
+ * performs exactly the operations of model.c's one-run code in the same
+ * order, so each lane's result equals model_rhs_road's bit for bit (tested
+ * in tests/c/test_lanes.c).  Plain C, no Lua. */
+#ifndef VRSH_LANES_H
+#define VRSH_LANES_H
+#include "model.h"
+
+enum { LANES = 4 };
+typedef double vlane __attribute__((vector_size(LANES * sizeof(double))));
+
+/* a unit's numbers (VehUnit's), one per lane */
+typedef struct LaneUnit {
+    vlane zc[4], pc[2];
+    vlane k, c, fr, inv_vmu, kbs, fd;
+    vlane FS[2], dS[2];
+} LaneUnit;
+
+typedef struct LaneModel {
+    const Vehicle *layout;   /* the rows' indices (any lane's vehicle: they agree) */
+    const Model *m[LANES];   /* each lane's vehicle, road and speed; NULL: idle */
+    int ng;                  /* gather terms: ndof * gw, or gstart[ndof] */
+    LaneUnit *lu, *tu;       /* link units, tyre units */
+    vlane *g;                /* gather coefficients (gpcoef or gcoef) */
+    vlane *inv_mass;         /* per DOF (the unpadded gather only) */
+    void *mem;
+} LaneModel;
+
+typedef struct LaneRoad { vlane r[VEH_MAXTYRE], rd[VEH_MAXTYRE]; } LaneRoad;
+
+/* 1 when vehicles a and b compile into the same rows (they may differ in
+ * every number: masses, rates, positions, static loads), so that they can
+ * share lanes */
+int lanes_compatible(const Vehicle *a, const Vehicle *b);
+
+/* Lanes for vehicles compatible with layout, every lane idle: 0, or -1
+ * when out of memory.  lanemodel_free releases them. */
+int lanemodel_init(LaneModel *lm, const Vehicle *layout);
+void lanemodel_free(LaneModel *lm);
+
+/* Put run m (its vehicle compatible with the layout; m must live while the
+ * lane holds it) into lane l, or idle the lane (m NULL: the layout's
+ * numbers on a flat road, so an idle lane computes finite values). */
+void lanemodel_set(LaneModel *lm, int l, const Model *m);
+
+/* The road under every tyre of every busy lane at its own time t[l]
+ * (model_road's values); idle lanes get 0. */
+void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in);
+
+/* model_rhs_road for every lane; FT and D may be NULL. */
+void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict dy,
+               vlane *restrict FT, vlane *restrict D);
+
+/* One classic RK4 step of length h[l] in every lane, as sim.c's one-run
+ * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at t + h/2 and t + h. */
+void lanes_rk4(const LaneModel *lm, const double *h, const vlane *y, const vlane *k1, const LaneRoad *mid,
+               const LaneRoad *end, vlane *out);
+
+#endif
