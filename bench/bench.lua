@@ -188,55 +188,77 @@ end
 ---------------------------------------------------------------------------
 if want(4) then
   say("4. batch ...")
-  local jobs = {}
-  for _, cls in ipairs { "A", "B", "C", "D", "E" } do
-    for seed = 1, 4 do
-      local r = road.iso8608 { class = cls, length = 500, seed = seed }
-      for v = 30, 120, 10 do
-        jobs[#jobs + 1] = { truck = T, road = r, speed = v, record = false }
+  -- 200 runs of one vehicle: 5 classes x 10 speeds x 4 seeds, 500 m
+  local function jobs_for(t)
+    local jobs = {}
+    for _, cls in ipairs { "A", "B", "C", "D", "E" } do
+      for seed = 1, 4 do
+        local r = road.iso8608 { class = cls, length = 500, seed = seed }
+        for v = 30, 120, 10 do
+          jobs[#jobs + 1] = { truck = t, road = r, speed = v, record = false }
+        end
       end
     end
+    return jobs
   end
-  -- serial and parallel runs alternate, so that a change in the machine's
-  -- load hits both alike; the best of the repetitions is shown too (the run
-  -- least disturbed by other processes)
-  local reps = math.max(1, REPS // 2 + 1)
-  local ws1, cs1, wsn, csn, serial, par = {}, {}, {}, {}, nil, nil
-  local others_t, others_cpu = 0, 0     -- other processes' CPU during the parallel runs
-  for i = 1, reps do
-    local w, c, r = timeit(1, function() return simulate_batch(jobs, { workers = 1, quiet = true }) end)
-    ws1[i], cs1[i], serial = w, c, r
-    local b0 = busy()
-    w, c, r = timeit(1, function() return simulate_batch(jobs, { workers = NCORES, quiet = true }) end)
-    others_cpu, others_t = others_cpu + math.max(0, busy() - b0 - c), others_t + w
-    wsn[i], csn[i], par = w, c, r
-  end
-  local w1, c1, wn, cn = median(ws1), median(cs1), median(wsn), median(csn)
-  local b1, bn = math.min(table.unpack(ws1)), math.min(table.unpack(wsn))
   local FIELDS = { "dlc", "kdmin", "kdmax", "kdmax_peak", "nu", "kd_p05", "kd_p95", "liftoff" }
-  local diff = 0
-  for i = 1, #jobs do
-    local a, b = serial[i], par[i]
-    for w = 1, 10 do for _, f in ipairs(FIELDS) do if a.wheels[w][f] ~= b.wheels[w][f] then diff = diff + 1 end end end
-    for x = 1, 5 do for _, f in ipairs(FIELDS) do if a.axles[x][f] ~= b.axles[x][f] then diff = diff + 1 end end end
-    for k = 1, 6 do
-      if a.suspension[k].bumpstop ~= b.suspension[k].bumpstop
-        or a.suspension[k].max_compression ~= b.suspension[k].max_compression then diff = diff + 1 end
+  local function ndiff(ra, rb)
+    local diff = 0
+    for i = 1, #ra do
+      local a, b = ra[i], rb[i]
+      for w = 1, #a.wheels do for _, f in ipairs(FIELDS) do if a.wheels[w][f] ~= b.wheels[w][f] then diff = diff + 1 end end end
+      for x = 1, #a.axles do for _, f in ipairs(FIELDS) do if a.axles[x][f] ~= b.axles[x][f] then diff = diff + 1 end end end
+      for k = 1, #a.suspension do
+        if a.suspension[k].bumpstop ~= b.suspension[k].bumpstop
+          or a.suspension[k].max_compression ~= b.suspension[k].max_compression then diff = diff + 1 end
+      end
     end
+    return diff
   end
-  local sim = 0
-  for i = 1, #jobs do sim = sim + serial[i].duration end
-  row("4 batch", fmt("%d runs (5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off), 1 worker, s", #jobs),
-    fmt("%.2f (%.0f sim s/wall s)", w1, sim / w1))
-  row("4 batch", fmt("the same on %d workers, s", NCORES), fmt("%.2f (%.0f sim s/wall s)", wn, sim / wn))
-  row("4 batch", "parallel speed-up (wall)", fmt("%.2f on %d cores (best of %d: %.2f s / %.2f s = %.2f)",
-    w1 / wn, NCORES, reps, b1, bn, b1 / bn))
-  row("4 batch", "other processes' CPU use during the parallel runs", fmt("%.2f of %d cores (/proc/stat)",
-    others_cpu / others_t, NCORES))
-  row("4 batch", "CPU time, 1 worker / all workers, s", fmt("%.2f / %.2f (parallel overhead %+.1f%%)",
-    c1, cn, 100 * (cn / c1 - 1)))
-  row("4 batch", "results identical to the serial run", diff == 0 and "yes (every factor bit for bit)"
-    or fmt("NO: %d values differ", diff))
+  -- one run per configuration in turn, repeated, so that a change in the
+  -- machine's load hits all alike; the best of the repetitions is shown
+  -- too (the run least disturbed by other processes)
+  local function batch(name, t)
+    local jobs = jobs_for(t)
+    local CONF = {
+      { "one run at a time (lanes = false), 1 worker", { workers = 1, lanes = false } },
+      { "lanes, 1 worker", { workers = 1 } },
+      { fmt("lanes, %d workers", NCORES), { workers = NCORES } },
+    }
+    local reps = math.max(1, REPS // 2 + 1)
+    local ws, cs, res = {}, {}, {}
+    local others_t, others_cpu = 0, 0     -- other processes' CPU during the parallel runs
+    for k = 1, #CONF do ws[k], cs[k] = {}, {} end
+    for i = 1, reps do
+      for k, c in ipairs(CONF) do
+        local o = { quiet = true }
+        for key, v in pairs(c[2]) do o[key] = v end
+        local b0 = busy()
+        local w, cpu, r = timeit(1, function() return simulate_batch(jobs, o) end)
+        if k == #CONF then others_cpu, others_t = others_cpu + math.max(0, busy() - b0 - cpu), others_t + w end
+        ws[k][i], cs[k][i], res[k] = w, cpu, r
+      end
+    end
+    local sim = 0
+    for i = 1, #jobs do sim = sim + res[1][i].duration end
+    local w = {}
+    for k, c in ipairs(CONF) do
+      w[k] = median(ws[k])
+      local best = math.min(table.unpack(ws[k]))
+      row("4 batch", fmt("%s, %d runs (5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off), %s, s",
+        name, #jobs, c[1]), fmt("%.2f (%.0fx real time; best of %d: %.2f s, %.0fx)", w[k], sim / w[k], reps, best, sim / best))
+    end
+    row("4 batch", fmt("%s: lanes against one run at a time, 1 worker (speed-up)", name), fmt("%.2f", w[1] / w[2]))
+    row("4 batch", fmt("%s: %d workers against 1, lanes (speed-up)", name, NCORES),
+      fmt("%.2f (other processes meanwhile: %.2f of %d cores)", w[2] / w[3], others_cpu / others_t, NCORES))
+    local d = ndiff(res[1], res[2]) + ndiff(res[1], res[3])
+    row("4 batch", fmt("%s: results with lanes and workers identical to one at a time", name),
+      d == 0 and "yes (every factor bit for bit)" or fmt("NO: %d values differ", d))
+    return sim / w[2]
+  end
+  local paper = batch("paper truck", T)
+  local six = batch("tractor6", truck.new("tractor6"))
+  row("4 batch", "tractor6 / paper truck, x real time per core with lanes", fmt("%.2f", six / paper))
 end
 
 ---------------------------------------------------------------------------

@@ -4,7 +4,9 @@
  * (bench/paper_rhs.c), side by side on the same states of a real trajectory
  * (class C road, 72 km/h), and of their parts (the ten road evaluations and
  * the six tanh of the suspension friction); both also inside the same
- * fixed-step RK4 loop (real time factor, record off, no statistics).
+ * fixed-step RK4 loop (real time factor, record off, no statistics); and
+ * the lanes (lanes.h): four such states per evaluation, the same RK4 loop
+ * with four runs in the lanes (per lane).
  * Prints "key value" lines.  Links the core objects like the C unit tests. */
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +14,7 @@
 #include <string.h>
 #include <time.h>
 #include "iso8608.h"
+#include "lanes.h"
 #include "model.h"
 #include "paper_rhs.h"
 #include "road.h"
@@ -97,6 +100,40 @@ static double rk4_paper(const Paper *m, double seconds)
     }
     sink = y[3];
     return now() - t0;
+}
+
+/* the RK4 loop of rk4_general with LANES runs of m in the lanes (the
+ * lanes' own step, road shared as there); CPU seconds */
+static double rk4_lanes(const Model *m, double seconds)
+{
+    LaneModel lm;
+    if (lanemodel_init(&lm, m->veh) != 0) return NAN;
+    for (int l = 0; l < LANES; l++) lanemodel_set(&lm, l, m);
+    static vlane y[NS], k1[NS], yn[NS];
+    static LaneRoad ra, mid, rb;
+    LaneRoad *a = &ra, *b = &rb;
+    double dt = 1e-3, h[LANES], tl[LANES];
+    for (int l = 0; l < LANES; l++) h[l] = dt;
+    for (int i = 0; i < NS; i++) y[i] = (vlane){ 0 };
+    long n = (long)(seconds / dt);
+    double t0 = now();
+    for (int l = 0; l < LANES; l++) tl[l] = 0.0;
+    lanes_road(&lm, tl, a);
+    for (long k = 0; k < n; k++) {
+        double t = (double)k * dt;
+        for (int l = 0; l < LANES; l++) tl[l] = t + 0.5 * dt;
+        lanes_road(&lm, tl, &mid);
+        for (int l = 0; l < LANES; l++) tl[l] = t + dt;
+        lanes_road(&lm, tl, b);
+        lanes_rhs(&lm, a, y, k1, NULL, NULL);
+        lanes_rk4(&lm, h, y, k1, &mid, b, yn);
+        memcpy(y, yn, sizeof y);
+        LaneRoad *s = a; a = b; b = s;
+    }
+    sink = y[3][0];
+    double cpu = now() - t0;
+    lanemodel_free(&lm);
+    return cpu;
 }
 
 int main(void)
@@ -193,6 +230,36 @@ int main(void)
         rk[rep] = sim_s / rk4_general(&m, sim_s);
         prk[rep] = sim_s / rk4_paper(&old, sim_s);
     }
+    /* the lanes: the same states four at a time, the road included as in
+     * model_rhs, and the RK4 loop with four runs in the lanes */
+    double lrhs[REPS], lrk[REPS];
+    {
+        LaneModel lm;
+        if (lanemodel_init(&lm, veh) != 0) { fprintf(stderr, "bench_core: out of memory\n"); return 1; }
+        for (int l = 0; l < LANES; l++) lanemodel_set(&lm, l, &m);
+        int groups = kept / LANES;
+        vlane (*Y)[NS] = NULL;
+        if (posix_memalign((void **)&Y, 64, (size_t)groups * sizeof *Y) != 0) return 1;
+        for (int g = 0; g < groups; g++)
+            for (int i = 0; i < NS; i++)
+                for (int l = 0; l < LANES; l++) Y[g][i][l] = ys[LANES * g + l][i];
+        static LaneRoad in;
+        for (int rep = 0; rep < REPS; rep++) {
+            vlane dy[NS];
+            double acc = 0.0, t0 = now();
+            for (int p = 0; p < passes; p++)
+                for (int g = 0; g < groups; g++) {
+                    lanes_road(&lm, &ts[LANES * g], &in);
+                    lanes_rhs(&lm, &in, Y[g], dy, NULL, NULL);
+                    acc += dy[20][1];
+                }
+            lrhs[rep] = (now() - t0) / ((double)passes * groups * LANES) * 1e9;
+            sink = acc;
+            lrk[rep] = LANES * sim_s / rk4_lanes(&m, sim_s);
+        }
+        free(Y);
+        lanemodel_free(&lm);
+    }
     /* the same positions on a 100 km road: evaluation is a direct index */
     spec.length = 100000;
     Road *rl = iso8608_generate(&spec, err, sizeof err);
@@ -252,6 +319,8 @@ int main(void)
     printf("road10_ns %.1f\n", median(road, REPS));
     printf("tanh6_ns %.1f\n", median(th, REPS));
     printf("road10_long_ns %.1f\n", median(roadl, REPS));
+    printf("lanes_rhs_ns_per_lane %.1f\n", median(lrhs, REPS));
+    printf("lanes_rk4_x_realtime_per_core %.0f\n", median(lrk, REPS));
     road_free(r);
     vehicle_unref(veh);
     return 0;

@@ -7,7 +7,7 @@
 return {
   simulate = { [3] = { "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt",
     "record", "initial", "cover", "points" } },
-  simulate_batch = { [2] = { "workers", "progress", "quiet", "label" } },
+  simulate_batch = { [2] = { "workers", "lanes", "progress", "quiet", "label" } },
   ["road.iso8608"] = { { "class", "Gd0", "w", "length", "dx", "band", "seed", "tracks", "taper", "track_width", "ammon" } },
   ["road.flat"] = { { "length", "dx" } },
   ["road.bump"] = { { "height", "length", "at", "side", "shape", "dx", "total" } },

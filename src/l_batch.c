@@ -12,6 +12,8 @@
 #include "cluster.h"
 #include "interrupt.h"
 #include "sim.h"
+#include "sim_pool.h"
+#include "lanes.h"
 #include "vehicle.h"
 #include <math.h>
 #include <stdio.h>
@@ -19,15 +21,10 @@
 #include <string.h>
 #include <time.h>
 
-typedef struct Job {
-    const Vehicle *veh;   /* kept alive by the result's copy of the truck: a change
-                           * to the Lua truck meanwhile compiles a new vehicle */
-    const Road *road;     /* kept alive by the refs table of the call */
-    SimOptions opts;
-    SimResult *res;       /* inside a result userdata (l_sim.c) */
-    int status;
-    char err[256];
-} Job;
+/* a job's vehicle is kept alive by the result's copy of the truck (a change
+ * to the Lua truck meanwhile compiles a new vehicle), its road by the refs
+ * table of the call, its result is inside a result userdata (l_sim.c) */
+typedef SimJob Job;
 
 typedef struct JobArray {
     size_t n;
@@ -55,13 +52,6 @@ static double job_cost(const Job *j)
     return j->opts.speed > 0 ? x / j->opts.speed : 0.0;
 }
 
-static int job_run(void *ctx, size_t i)
-{
-    Job *j = &((JobArray *)ctx)->jobs[i];
-    j->status = sim_run(j->veh, j->road, &j->opts, j->res, j->err, sizeof j->err);
-    return j->status;
-}
-
 static double wall_now(void)
 {
     struct timespec ts;
@@ -83,15 +73,7 @@ static int jobs_gc(lua_State *L)
     return 0;
 }
 
-/* a rank's share of the jobs: job own->idx[k] for k = 0, 1, ... */
-typedef struct OwnJobs { JobArray *a; const size_t *idx; } OwnJobs;
 enum { SIM_NOTRUN = -100 };         /* a job a failure elsewhere kept from starting */
-
-static int own_run(void *ctx, size_t k)
-{
-    OwnJobs *o = ctx;
-    return job_run(o->a, o->idx[k]);
-}
 
 /* After a batch on a cluster: every rank sends the jobs it ran (status,
  * message, result) and takes the others'; returns the status every rank
@@ -213,7 +195,7 @@ static int checkworkers(lua_State *L, int oidx)
     return w;
 }
 
-static const char *const batch_opts[] = { "workers", "progress", "quiet", "label", NULL };
+static const char *const batch_opts[] = { "workers", "lanes", "progress", "quiet", "label", NULL };
 
 /* The progress callback: opts.progress (a function, or false for none), else
  * the default bar of lua/progress.lua (which decides whether to draw).
@@ -251,6 +233,7 @@ static int batch_l_run(lua_State *L)
     }
     lua_settop(L, 2);
     int workers = checkworkers(L, oidx);
+    int lanes = vrsh_optbool(L, oidx, "simulate_batch", "lanes", 1);   /* runs of one layout step together */
     if (oidx) {
         int t = vrsh_optfield(L, oidx, "label");
         if (t != LUA_TNIL && t != LUA_TSTRING)
@@ -330,7 +313,6 @@ static int batch_l_run(lua_State *L)
      * after the batch */
     int rank = cluster_rank(), size = cluster_size();
     size_t mine = n;
-    OwnJobs own = { a, a->order };
     if (size > 1) {
         mine = 0;
         for (size_t k = 0; k < n; k++)
@@ -338,8 +320,7 @@ static int batch_l_run(lua_State *L)
         for (size_t k = 0; k < mine; k++) a->jobs[a->order[k]].status = SIM_NOTRUN;
     }
     hold_roads(L, n, 1);
-    Batch *b = size > 1 ? batch_start(mine, workers, own_run, &own)
-                        : batch_start_ordered(n, workers, job_run, a, a->order);
+    SimPool *b = sim_pool_start(a->jobs, a->order, mine, workers, lanes ? LANES : 1, NULL, NULL);
     if (!b) {
         hold_roads(L, n, -1);
         return luaL_error(L, "simulate_batch: cannot start worker threads");
@@ -349,7 +330,7 @@ static int batch_l_run(lua_State *L)
     size_t done = 0, shown = (size_t)-1;
     int cb_failed = 0, over = 0;
     while (!over) {
-        over = batch_wait(b, 0.1, &done);
+        over = sim_pool_wait(b, 0.1, &done);
         if (!cb_failed && !lua_isnil(L, 6) && (done != shown || over)) {
             lua_pushvalue(L, 6);
             lua_pushinteger(L, (lua_Integer)done);
@@ -357,14 +338,13 @@ static int batch_l_run(lua_State *L)
             lua_pushnumber(L, wall_now() - t0);
             if (lua_pcall(L, 3, 0, 0) != LUA_OK) {   /* stack: ..., message */
                 cb_failed = 1;
-                batch_cancel(b);
+                sim_pool_cancel(b);
             }
             shown = done;
         }
     }
     size_t failed = n;
-    int st = batch_finish(b, &failed);
-    if (size > 1 && st != BATCH_OK && st != BATCH_EINTR && failed < mine) failed = a->order[failed];
+    int st = sim_pool_finish(b, &failed);
     hold_roads(L, n, -1);
     if (size > 1) st = exchange(a, n, rank, size, st, &failed, cb_failed);
     if (!lua_isnil(L, 7)) {

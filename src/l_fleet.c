@@ -12,6 +12,8 @@
 #include "interrupt.h"
 #include "road.h"
 #include "sim.h"
+#include "sim_pool.h"
+#include "lanes.h"
 #include "vehicle.h"
 #include <math.h>
 #include <stdio.h>
@@ -39,8 +41,10 @@ typedef struct Fleet {
     /* the chunk in flight */
     FleetPass *pass;
     SimResult *res;
+    SimJob *job;              /* the chunk's runs */
+    size_t *order;            /* the passes this rank runs */
     int *st;
-    char (*err)[200];
+    char (*err)[256];
     size_t base;
     const Road *road;
     SimOptions o;
@@ -58,33 +62,19 @@ static int fleet_gc(lua_State *L)
     f->nkeep = 0;
     if (f->pass) for (size_t i = 0; i < CHUNK; i++) fleet_pass_free(&f->pass[i]);
     if (f->res) for (size_t i = 0; i < CHUNK; i++) sim_result_free(&f->res[i]);
-    free(f->pass); free(f->res); free(f->st); free(f->err);
+    free(f->pass); free(f->res); free(f->st); free(f->err); free(f->job); free(f->order);
     if (f->rng) gsl_rng_free(f->rng);
     f->rng = NULL;
-    f->pass = NULL; f->res = NULL; f->st = NULL; f->err = NULL;
+    f->pass = NULL; f->res = NULL; f->st = NULL; f->err = NULL; f->job = NULL; f->order = NULL;
     return 0;
 }
 
-/* on a cluster a rank runs the chunk's passes i with (base + i) % size == rank */
-static int pass_job(void *ctx, size_t k)
+/* the pool's callback, on the worker's thread: a pass that ran */
+static void pass_done(void *ctx, size_t i)
 {
     Fleet *f = ctx;
-    size_t i = k;
-    int size = cluster_size();
-    if (size > 1) {
-        size_t first = ((size_t)cluster_rank() + (size_t)size - f->base % (size_t)size) % (size_t)size;
-        i = first + k * (size_t)size;
-    }
-    size_t p = f->base + i;
-    SimOptions o = f->o;
-    o.speed = f->ps[p];
-    o.on_sample = fleet_pass_sample;
-    o.sample_ctx = &f->pass[i];
-    f->st[i] = sim_run(f->veh[f->pv[p]], f->road, &o, &f->res[i], f->err[i], sizeof f->err[i]);
-    if (f->st[i] == SIM_OK) fleet_pass_finish(&f->pass[i]);
-    return f->st[i];
+    fleet_pass_finish(&f->pass[i]);
 }
-
 
 /* the vehicle at the stack top: its index in f->veh (added once) */
 static int add_vehicle(lua_State *L, Fleet *f, const char *what)
@@ -168,11 +158,11 @@ static int exchange(Fleet *f, size_t m)
     return cluster_max(bad) ? -1 : 0;
 }
 
-/* fleet.run{road =, vehicles = | mix =, passes =, speed =, seed =, dx =, workers =, progress =} */
+/* fleet.run{road =, vehicles = | mix =, passes =, speed =, seed =, dx =, workers =, lanes =, progress =} */
 static int fleet_l_run(lua_State *L)
 {
     static const char *const names[] = { "road", "vehicles", "mix", "passes", "speed", "seed", "dx", "workers",
-                                         "progress", "quiet", "label", NULL };
+                                         "lanes", "progress", "quiet", "label", NULL };
     luaL_checktype(L, 1, LUA_TTABLE);
     lua_settop(L, 1);
     vrsh_checkopts(L, 1, FN, names, VRSH_OPTS_LIST);
@@ -189,6 +179,7 @@ static int fleet_l_run(lua_State *L)
     double dx = vrsh_optnum(L, 1, FN, "dx", 0.5, 0.01, 0, 100, "");
     double seed = vrsh_optnum(L, 1, FN, "seed", 1, 1, 0, 4294967295.0, "");
     int workers = (int)vrsh_optnum(L, 1, FN, "workers", batch_cpus(), 1, 0, 1024, "");
+    int lanes = vrsh_optbool(L, 1, FN, "lanes", 1);
     f->pv = calloc(n, sizeof *f->pv);
     f->ps = calloc(n, sizeof *f->ps);
     if (!f->pv || !f->ps) return luaL_error(L, FN ": out of memory for %I passes", (lua_Integer)n);
@@ -284,7 +275,9 @@ static int fleet_l_run(lua_State *L)
     f->res = calloc(CHUNK, sizeof *f->res);
     f->st = calloc(CHUNK, sizeof *f->st);
     f->err = calloc(CHUNK, sizeof *f->err);
-    if (!f->pass || !f->res || !f->st || !f->err) return luaL_error(L, FN ": out of memory");
+    f->job = calloc(CHUNK, sizeof *f->job);
+    f->order = calloc(CHUNK, sizeof *f->order);
+    if (!f->pass || !f->res || !f->st || !f->err || !f->job || !f->order) return luaL_error(L, FN ": out of memory");
     sim_options_default(&f->o);
     f->o.record = 0;
     /* progress: lua/progress.lua's bar, or the caller's function, or none */
@@ -322,18 +315,29 @@ static int fleet_l_run(lua_State *L)
                 return luaL_error(L, FN ": out of memory for the bins");
         }
         vrsh_road_hold(L, road_idx, 1);
+        /* on a cluster a rank runs the chunk's passes i with (base + i) % size == rank */
         int size = cluster_size(), rank = cluster_rank();
-        size_t mine = m;
-        if (size > 1) {
-            mine = 0;
-            for (size_t i = 0; i < m; i++) mine += (base + i) % (size_t)size == (size_t)rank;
+        size_t mine = 0;
+        for (size_t i = 0; i < m; i++) {
+            size_t p = base + i;
+            SimJob *j = &f->job[i];
+            j->veh = f->veh[f->pv[p]];
+            j->road = f->road;
+            j->opts = f->o;
+            j->opts.speed = f->ps[p];
+            j->opts.on_sample = fleet_pass_sample;
+            j->opts.sample_ctx = &f->pass[i];
+            j->res = &f->res[i];
+            j->status = SIM_OK;
+            j->err[0] = 0;
+            if (size == 1 || p % (size_t)size == (size_t)rank) f->order[mine++] = i;
         }
-        Batch *b = batch_start(mine, workers, pass_job, f);
+        SimPool *b = sim_pool_start(f->job, f->order, mine, workers, lanes ? LANES : 1, pass_done, f);
         if (!b) { vrsh_road_hold(L, road_idx, -1); return luaL_error(L, FN ": cannot start worker threads"); }
         int over = 0, cb_failed = 0;
         size_t done = 0;
         while (!over) {
-            over = batch_wait(b, 0.1, &done);
+            over = sim_pool_wait(b, 0.1, &done);
             if (!cb_failed && !lua_isnil(L, upd)) {
                 struct timespec t1;
                 clock_gettime(CLOCK_MONOTONIC, &t1);
@@ -341,11 +345,16 @@ static int fleet_l_run(lua_State *L)
                 lua_pushinteger(L, (lua_Integer)(base + done));
                 lua_pushinteger(L, (lua_Integer)n);
                 lua_pushnumber(L, (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
-                if (lua_pcall(L, 3, 0, 0) != LUA_OK) { cb_failed = 1; batch_cancel(b); lua_pop(L, 1); interrupted = 1; }
+                if (lua_pcall(L, 3, 0, 0) != LUA_OK) { cb_failed = 1; sim_pool_cancel(b); lua_pop(L, 1); interrupted = 1; }
             }
         }
         size_t fi = m;
-        int st = batch_finish(b, &fi);
+        int st = sim_pool_finish(b, &fi);
+        for (size_t k = 0; k < mine; k++) {
+            size_t i = f->order[k];
+            f->st[i] = f->job[i].status;
+            snprintf(f->err[i], sizeof f->err[i], "%s", f->job[i].err);
+        }
         vrsh_road_hold(L, road_idx, -1);
         if (size > 1) {
             /* every rank learns every pass; the same verdict everywhere */

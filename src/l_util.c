@@ -102,6 +102,16 @@ double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double 
     return v;
 }
 
+int vrsh_optbool(lua_State *L, int t, const char *fn, const char *key, int def)
+{
+    int ty = t ? vrsh_optfield(L, t, key) : (lua_pushnil(L), LUA_TNIL);
+    if (ty != LUA_TNIL && ty != LUA_TBOOLEAN)
+        return luaL_error(L, "%s: option '%s' must be true or false (got %s)", fn, key, luaL_typename(L, -1));
+    int v = ty == LUA_TNIL ? def : lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    return v;
+}
+
 int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[])
 {
     const char *v = def;

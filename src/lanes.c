@@ -27,12 +27,13 @@ LANES_INLINE vlane sel(vmask m, vlane a, vlane b)
 
 LANES_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
 
-/* model.c's exp_neg, lane by lane (valid lanes: -38.2 < y <= -0.7) */
+/* model.c's exp_neg, lane by lane */
 LANES_INLINE vlane exp_neg_v(vlane y)
 {
     const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
     const double shift = 0x1.8p52;
-    vlane kf = (y * inv_ln2 + shift) - shift;
+    vlane ks = y * inv_ln2 + shift;
+    vlane kf = ks - shift;
     vlane r = (y - kf * ln2_hi) - kf * ln2_lo;
     vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
     vlane p01 = 1.0 + r, p23 = 0.5 + r * (1.0 / 6.0), p45 = (1.0 / 24.0) + r * (1.0 / 120.0);
@@ -41,37 +42,19 @@ LANES_INLINE vlane exp_neg_v(vlane y)
     vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
     vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
     vlane p = p07 + r8 * p8d;
-    vmask k = __builtin_convertvector(kf, vmask);
-    vlane two = (vlane)((vbits)(k + 1023) << 52);
+    vlane two = (vlane)(((vbits)ks - 0x4338000000000000ULL + 1023) << 52);
     return p * two;
 }
 
-/* model.c's expm1_small, lane by lane */
-LANES_INLINE vlane expm1_small_v(vlane y)
-{
-    vlane y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, y16 = y8 * y8;
-    vlane c01 = 1.0 + y * (1.0 / 2.0), c23 = (1.0 / 6.0) + y * (1.0 / 24.0);
-    vlane c45 = (1.0 / 120.0) + y * (1.0 / 720.0), c67 = (1.0 / 5040.0) + y * (1.0 / 40320.0);
-    vlane c89 = (1.0 / 362880.0) + y * (1.0 / 3628800.0), cab = (1.0 / 39916800.0) + y * (1.0 / 479001600.0);
-    vlane ccd = (1.0 / 6227020800.0) + y * (1.0 / 87178291200.0), cef = (1.0 / 1307674368000.0) + y * (1.0 / 20922789888000.0);
-    vlane cg = splat(1.0 / 355687428096000.0);
-    vlane c03 = c01 + y2 * c23, c47 = c45 + y2 * c67, c8b = c89 + y2 * cab, ccf = ccd + y2 * cef;
-    vlane c07 = c03 + y4 * c47, c8f = c8b + y4 * ccf;
-    return y * ((c07 + y8 * c8f) + y16 * cg);
-}
-
-/* model.c's tanh_fast: all three arms in every lane, then each lane's own */
+/* model.c's tanh_fast, lane by lane */
 LANES_INLINE vlane tanh_v(vlane x)
 {
     const vbits sign = (vbits){ 0 } + 0x8000000000000000ULL;
     vlane a = (vlane)((vbits)x & ~sign);
     vlane y = -2.0 * a;
-    /* lanes past exp_neg's range take another arm: keep their k finite */
-    vlane e = exp_neg_v(sel(y >= -40.0, y, splat(0.0)));
-    vlane tb = (1.0 - e) / (1.0 + e);
-    vlane E = expm1_small_v(y);
-    vlane tc = -E / (2.0 + E);
-    vlane t = sel(a >= 19.1, splat(1.0), sel(a >= 0.35, tb, sel(a >= 0.0, tc, x)));
+    y = sel((vmask)(y < -40.0), splat(-40.0), y);
+    vlane e = exp_neg_v(y);
+    vlane t = (1.0 - e) / (1.0 + e);
     return (vlane)(((vbits)t & ~sign) | ((vbits)x & sign));
 }
 

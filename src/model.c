@@ -15,16 +15,20 @@ void model_init(Model *m, const Vehicle *veh, const Road *r, double v)
     m->v = v;
 }
 
-/* e^y for -38.2 < y <= -0.7 (what tanh_fast needs) to about 1 ulp, inline:
+/* e^y for -40 <= y <= 0 (what tanh_fast needs) to about 1 ulp, inline:
  * y = k ln2 + r with |r| <= ln2/2 (Cody-Waite: ln2 split so k ln2_hi is
  * exact), e^r by its Taylor series to r^13 (the remainder is below 5e-18),
  * evaluated in Estrin's scheme for a short dependency chain, times 2^k built
- * from its bits.  Five times cheaper than a call to the C library's exp. */
+ * from its bits: k is read from the bits of the shifted sum, with no
+ * conversion to an integer, so a NaN flows through to the result.  Five
+ * times cheaper than a call to the C library's exp. */
 static inline double exp_neg(double y)
 {
     const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
     const double shift = 0x1.8p52;                 /* adding it rounds to an integer */
-    double kf = (y * inv_ln2 + shift) - shift;
+    union { double d; unsigned long long u; } ks, two;
+    ks.d = y * inv_ln2 + shift;                    /* k in the low bits of the mantissa */
+    double kf = ks.d - shift;
     double r = (y - kf * ln2_hi) - kf * ln2_lo;
     double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
     /* 1/n! for n = 0 .. 13 */
@@ -34,42 +38,27 @@ static inline double exp_neg(double y)
     double p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
     double p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
     double p = p07 + r8 * p8d;
-    union { double d; unsigned long long u; } two;
-    two.u = (unsigned long long)((long long)kf + 1023) << 52;
+    two.u = (ks.u - 0x4338000000000000ULL + 1023) << 52;
     return p * two.d;
 }
 
-/* e^y - 1 for -0.7 < y <= 0 to about 1 ulp: its Taylor series to y^17
- * (the remainder is below 3e-19), so no cancellation; Estrin's scheme */
-static inline double expm1_small(double y)
-{
-    double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, y16 = y8 * y8;
-    /* y (1 + y/2! + y^2/3! + ... + y^16/17!) */
-    double c01 = 1.0 + y * (1.0 / 2.0), c23 = (1.0 / 6.0) + y * (1.0 / 24.0);
-    double c45 = (1.0 / 120.0) + y * (1.0 / 720.0), c67 = (1.0 / 5040.0) + y * (1.0 / 40320.0);
-    double c89 = (1.0 / 362880.0) + y * (1.0 / 3628800.0), cab = (1.0 / 39916800.0) + y * (1.0 / 479001600.0);
-    double ccd = (1.0 / 6227020800.0) + y * (1.0 / 87178291200.0), cef = (1.0 / 1307674368000.0) + y * (1.0 / 20922789888000.0);
-    double cg = 1.0 / 355687428096000.0;
-    double c03 = c01 + y2 * c23, c47 = c45 + y2 * c67, c8b = c89 + y2 * cab, ccf = ccd + y2 * cef;
-    double c07 = c03 + y4 * c47, c8f = c8b + y4 * ccf;
-    return y * ((c07 + y8 * c8f) + y16 * cg);
-}
-
-/* tanh to within a few ulp: tanh|x| = (1 - e)/(1 + e) with e = exp(-2|x|)
- * when |x| >= 0.35, where 1 - e >= 0.5 loses nothing; near 0, -E/(2 + E)
- * with E = expm1(-2|x|); 1 past 19.1, where 1 - tanh < 2^-54.  Both
- * exponentials are the inline series above, not library calls: the friction
- * of every link costs one per evaluation.  Odd, so mirrored roads stay
- * mirrored; NaN stays NaN (it fails both comparisons). */
+/* The friction's smoothing: tanh|x| = (1 - e)/(1 + e) with e = exp(-2|x|),
+ * one exponential and one division, no branch.  Past |x| = 20 e is clamped
+ * at e^-40, where the quotient is 1 exactly (as is tanh to double
+ * precision from |x| = 19.1).  Near 0 the 1 - e cancels, which costs
+ * relative accuracy but not absolute: the error is below 2.3e-16 for every
+ * x (relative below 4.4e-16 once |x| >= 0.35; tests/c/test_lanes.c), far
+ * under what a force of fr * tanh can show.  Odd, so mirrored roads stay mirrored; NaN stays NaN
+ * (it fails the clamp's comparison).  lanes.c computes the same, lane by lane. */
 static inline double tanh_fast(double x)
 {
-    double a = fabs(x), t;
-    if (a >= 19.1) t = 1.0;
-    else if (a >= 0.35) { double e = exp_neg(-2.0 * a); t = (1.0 - e) / (1.0 + e); }
-    else if (a >= 0.0) { double e = expm1_small(-2.0 * a); t = -e / (2.0 + e); }
-    else t = x;                                    /* NaN */
-    return copysign(t, x);
+    double a = fabs(x), y = -2.0 * a;
+    if (y < -40.0) y = -40.0;
+    double e = exp_neg(y);
+    return copysign((1.0 - e) / (1.0 + e), x);
 }
+
+double model_tanh(double x) { return tanh_fast(x); }
 
 #if defined(__GNUC__)
 #define HOT_INLINE static inline __attribute__((always_inline))

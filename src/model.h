@@ -32,4 +32,7 @@ void model_road(const Model *m, double t, ModelRoad *in);
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D);
 
+/* The friction's smoothed sign, tanh to 2.3e-16 (vrsh-model(7), NUMERICS). */
+double model_tanh(double x);
+
 #endif

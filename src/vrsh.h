@@ -75,6 +75,9 @@ int vrsh_optfield(lua_State *L, int idx, const char *key);
 double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
                    double lo, int loopen, double hi, const char *unit);
 int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[]);
+/* optbool: true or false (def when absent), else "<fn>: option 'k' must be
+ * true or false (got number)" */
+int vrsh_optbool(lua_State *L, int t, const char *fn, const char *key, int def);
 
 /* l_libs.c: standard libraries, the openers above, the embedded-module
  * searcher (require "vrsh.X" finds lua/X.lua) and lua/init.lua. */

@@ -289,7 +289,8 @@ if have_model and have_batch then
     end
     fails("simulate_batch: option 'workers' must be an integer in 1%.%.1024 %(got 0%)", simulate_batch, {}, { workers = 0 })
     fails("simulate_batch: unknown option 'worker' %(did you mean workers%?%)", simulate_batch, {}, { worker = 2 })
-    fails("simulate_batch: unknown option 'xyzzy' %(options: workers progress quiet label%)", simulate_batch, {}, { xyzzy = 2 })
+    fails("simulate_batch: unknown option 'xyzzy' %(options: workers lanes progress quiet label%)", simulate_batch, {}, { xyzzy = 2 })
+    fails("simulate_batch: option 'lanes' must be true or false %(got number%)", simulate_batch, {}, { lanes = 4 })
     -- an empty batch still checks its options; the job list's length is raw (no __len)
     fails("simulate_batch: option 'progress' must be a function%(done, total, elapsed%) or false %(got number%)",
           simulate_batch, {}, { progress = 1 })

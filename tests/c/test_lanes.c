@@ -3,10 +3,18 @@
  * friction rates in each branch of tanh, a NaN), four different vehicles of
  * one layout on four roads give model_rhs_road's values to the last bit, for
  * layouts with the padded and the general gather; so does one RK4 step;
- * and the layouts that can share lanes are the ones that compile alike. */
+ * and the layouts that can share lanes are the ones that compile alike.
+ * The pool (sim_pool.h): a mixed batch -- two layouts, parameter variants,
+ * speeds, roads, flat runs, samples off the step grid, records, comfort
+ * points, an initial state, an adaptive method, a bad option -- gives
+ * every job sim_run's result and status to the last bit, on 1 and 2
+ * workers, with and without lanes; a failure reports the lowest failing
+ * job, as a serial run would. */
 #include "ctest.h"
 #include "lanes.h"
 #include "road.h"
+#include "batch.h"
+#include "sim_pool.h"
 #include "truck.h"
 #include "vehicle.h"
 #include <stdlib.h>
@@ -182,10 +190,134 @@ TEST(only_layouts_that_compile_alike_share_lanes)
     vehicle_unref(p); vehicle_unref(q); vehicle_unref(b6); vehicle_unref(b5); vehicle_unref(b6b);
 }
 
+
+static int same_result(const SimResult *a, const SimResult *b)
+{
+    if (a->nwheel != b->nwheel || a->naxle != b->naxle || a->nsusp != b->nsusp || a->samples != b->samples
+        || a->steps != b->steps || a->nrhs != b->nrhs || a->npoint != b->npoint || a->rec.n != b->rec.n
+        || a->rec.ncol != b->rec.ncol)
+        return 0;
+    if (memcmp(a->wheel, b->wheel, (size_t)(a->nwheel + a->naxle) * sizeof(ForceStats))
+        || memcmp(a->susp, b->susp, (size_t)a->nsusp * sizeof(SuspStats))
+        || memcmp(a->pstat, b->pstat, (size_t)a->npoint * sizeof(PointStats)))
+        return 0;
+    for (size_t r = 0; r < a->rec.n; r++)
+        for (int c = 0; c < a->rec.ncol; c++) {
+            double x = sim_record_get(&a->rec, r, c), y = sim_record_get(&b->rec, r, c);
+            if (memcmp(&x, &y, sizeof x)) return 0;
+        }
+    return 1;
+}
+
+enum { NJOB = 23 };
+
+static void mixed_jobs(SimJob *job, Vehicle **veh, Road **road, double *y0)
+{
+    for (int i = 0; i < NJOB; i++) {
+        SimJob *j = &job[i];
+        memset(j, 0, sizeof *j);
+        j->veh = veh[i % 5];
+        j->road = road[i % 3];
+        sim_options_default(&j->opts);
+        j->opts.speed = 8.0 + 0.9 * i;
+        j->opts.record = i % 4 == 0;
+        if (i % 6 == 1) j->opts.out_dt = 2.5e-3;             /* samples between the steps */
+        if (i % 7 == 2) { j->opts.npoint = 1; snprintf(j->opts.point[0].name, VEH_NAMELEN, "seat");
+                          j->opts.point[0].x = NAN; j->opts.point[0].y = 0.3; }
+        if (i == 5) j->opts.method = SIM_RKF45;
+        if (i == 9) j->opts.y0 = y0;
+        if (i == 11) { j->road = NULL; j->opts.duration = 3.0; }
+        if (i == 13) j->opts.dt = 0.5e-3;
+        j->res = calloc(1, sizeof *j->res);
+    }
+}
+
+TEST(pool_gives_every_job_sim_runs_result_bit_for_bit)
+{
+    char err[300];
+    Vehicle *veh[5] = { paper(0, err, sizeof err), paper(2, err, sizeof err), beam(6, 0, err, sizeof err),
+                        paper(3, err, sizeof err), beam(6, 2, err, sizeof err) };
+    Road *road[3];
+    for (int k = 0; k < 3; k++) road[k] = random_road(0.02 + 0.01 * k, err, sizeof err);
+    for (int k = 0; k < 5; k++) CHECK(veh[k], "%s", err);
+    if (!veh[0] || !veh[1] || !veh[2] || !veh[3] || !veh[4]) return;
+    double y0[VEH_MAXSTATE] = { 0 };
+    for (int i = 0; i < veh[9 % 5]->nstate; i++) y0[i] = 0.002 * (i % 3) - 0.001;
+    SimJob ref[NJOB], job[NJOB];
+    mixed_jobs(ref, veh, road, y0);
+    for (int i = 0; i < NJOB; i++) ref[i].status = sim_run(ref[i].veh, ref[i].road, &ref[i].opts, ref[i].res,
+                                                           ref[i].err, sizeof ref[i].err);
+    for (int i = 0; i < NJOB; i++) CHECK(ref[i].status == SIM_OK, "job %d: %s", i, ref[i].err);
+    const int cfg[4][2] = { { 1, LANES }, { 2, LANES }, { 2, 1 }, { 1, 1 } };
+    for (int c = 0; c < 4; c++) {
+        mixed_jobs(job, veh, road, y0);
+        size_t order[NJOB], failed = 0;
+        for (int i = 0; i < NJOB; i++) order[i] = (size_t)(NJOB - 1 - i);   /* any order */
+        int st = sim_pool_run(job, order, NJOB, cfg[c][0], cfg[c][1], &failed);
+        CHECK(st == BATCH_OK, "workers %d lanes %d: status %d (job %zu)", cfg[c][0], cfg[c][1], st, failed);
+        for (int i = 0; i < NJOB; i++) {
+            CHECK(job[i].status == SIM_OK && same_result(job[i].res, ref[i].res),
+                  "workers %d lanes %d: job %d differs from sim_run (%s)", cfg[c][0], cfg[c][1], i, job[i].err);
+            sim_result_free(job[i].res);
+            free(job[i].res);
+        }
+    }
+    for (int i = 0; i < NJOB; i++) { sim_result_free(ref[i].res); free(ref[i].res); }
+    for (int k = 0; k < 5; k++) vehicle_unref(veh[k]);
+    for (int k = 0; k < 3; k++) road_free(road[k]);
+}
+
+TEST(pool_reports_the_lowest_failing_job)
+{
+    char err[300];
+    Vehicle *veh[5] = { paper(0, err, sizeof err), paper(1, err, sizeof err), beam(6, 0, err, sizeof err),
+                        paper(0, err, sizeof err), beam(6, 1, err, sizeof err) };
+    Road *road[3];
+    for (int k = 0; k < 3; k++) road[k] = random_road(0.02, err, sizeof err);
+    for (int k = 0; k < 5; k++) if (!veh[k]) { CHECK(0, "%s", err); return; }
+    SimJob job[NJOB];
+    for (int w = 1; w <= 2; w++) {
+        mixed_jobs(job, veh, road, NULL);
+        job[17].opts.dt = 1.0;                          /* past the RK4 limit */
+        job[8].opts.speed = -1.0;                       /* not a speed */
+        size_t failed = 0;
+        int st = sim_pool_run(job, NULL, NJOB, w, LANES, &failed);
+        CHECK(st == SIM_EINVAL && failed == 8, "workers %d: status %d, failed job %zu (%s)", w, st, failed,
+              failed < NJOB ? job[failed].err : "");
+        CHECK(strstr(job[8].err, "speed") != NULL, "the message names the option: %s", job[8].err);
+        for (int i = 0; i < 8; i++) CHECK(job[i].status == SIM_OK, "job %d below the failure ran: %s", i, job[i].err);
+        for (int i = 0; i < NJOB; i++) { sim_result_free(job[i].res); free(job[i].res); }
+    }
+    for (int k = 0; k < 5; k++) vehicle_unref(veh[k]);
+    for (int k = 0; k < 3; k++) road_free(road[k]);
+}
+
+/* the friction's tanh: the bound the manual states, odd, NaN and the limits */
+TEST(friction_tanh_within_its_bound)
+{
+    long double worst = 0, worst_rel = 0;
+    int odd = 1;
+    for (long i = 0; i < 2000000; i++) {
+        double x = i % 2 ? 1e-12 * pow(1e14, (double)i / 2e6) : 25.0 * (double)i / 2e6;
+        long double t = tanhl((long double)x), e = fabsl((long double)model_tanh(x) - t);
+        if (e > worst) worst = e;
+        if (x >= 0.35 && e / t > worst_rel) worst_rel = e / t;
+        if (model_tanh(-x) != -model_tanh(x)) odd = 0;
+    }
+    CHECK(worst <= 2.3e-16L, "largest error %Lg", worst);
+    CHECK(worst_rel <= 4.4e-16L, "largest relative error past 0.35: %Lg", worst_rel);
+    CHECK(odd, "tanh(-x) = -tanh(x) to the bit");
+    CHECK(isnan(model_tanh(NAN)) && model_tanh(INFINITY) == 1.0 && model_tanh(-1e300) == -1.0 && model_tanh(20.0) == 1.0,
+          "NaN, inf, huge, 20: %g %g %g %g", model_tanh(NAN), model_tanh(INFINITY), model_tanh(-1e300), model_tanh(20.0));
+}
+
 int main(void)
 {
     RUN(paper_truck_variants_in_lanes_equal_one_run_bit_for_bit);
     RUN(general_gather_in_lanes_equals_one_run_bit_for_bit);
     RUN(only_layouts_that_compile_alike_share_lanes);
+    RUN(pool_gives_every_job_sim_runs_result_bit_for_bit);
+    RUN(pool_reports_the_lowest_failing_job);
+    RUN(friction_tanh_within_its_bound);
     return ctest_failed != 0;
 }

@@ -1,0 +1,326 @@
+/* sim_pool.c — workers that run jobs in lanes (sim_pool.h).  One mutex
+ * guards the hand-out: the jobs to run, in order, sorted into classes of
+ * compatible vehicles (RK4 only; every other job is its own class of one
+ * run at a time).  A worker takes the next job of its class for a free
+ * lane; when its class is spent and its lanes are empty it takes the next
+ * job in the global order, whose class becomes its own.  The lanes step
+ * together; each run takes its samples, ends and is checked by sim.c's own
+ * code (sim_run.h), so the results are sim_run's. */
+#include "sim_pool.h"
+#include "batch.h"
+#include "interrupt.h"
+#include "lanes.h"
+#include "sim_run.h"
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct SimPool {
+    SimJob *jobs;
+    size_t norder;
+    size_t *order;            /* jobs to run, in hand-out order (owned copy) */
+    size_t *cls;              /* class of order[k] */
+    size_t ncls;
+    size_t *cnext;            /* per class: next position in order to look at */
+    size_t gnext;             /* global: next position in order to look at */
+    unsigned char *taken;     /* per position in order */
+    int lanes;
+    void (*on_done)(void *ctx, size_t job);
+    void *ctx;
+    pthread_mutex_t mu;
+    int stop;
+    size_t done;
+    size_t failed;            /* lowest failed job index; SIZE_MAX: none */
+    Batch *b;
+};
+
+#define NONE ((size_t)-1)
+
+/* the next job of class c (NONE: of the class of the next job in the
+ * order; *c receives it), or NONE.  After a failure the jobs with higher
+ * indices are passed over, never started. */
+static size_t take(SimPool *p, size_t *c)
+{
+    size_t got = NONE;
+    pthread_mutex_lock(&p->mu);
+    if (vrsh_interrupted()) p->stop = 1;
+    if (!p->stop) {
+        if (*c == NONE) {
+            while (p->gnext < p->norder && (p->taken[p->gnext] || p->order[p->gnext] > p->failed))
+                p->taken[p->gnext++] = 1;
+            if (p->gnext < p->norder) *c = p->cls[p->gnext];
+        }
+        if (*c != NONE) {
+            size_t k = p->cnext[*c];
+            while (k < p->norder && (p->cls[k] != *c || p->taken[k] || p->order[k] > p->failed)) {
+                if (p->cls[k] == *c) p->taken[k] = 1;
+                k++;
+            }
+            p->cnext[*c] = k;
+            if (k < p->norder) { p->taken[k] = 1; got = p->order[k]; }
+        }
+    }
+    pthread_mutex_unlock(&p->mu);
+    return got;
+}
+
+static void ended(SimPool *p, size_t i, int st)
+{
+    SimJob *j = &p->jobs[i];
+    j->status = st;
+    if (st == SIM_OK && p->on_done) p->on_done(p->ctx, i);
+    pthread_mutex_lock(&p->mu);
+    p->done++;
+    if (st != SIM_OK && i < p->failed) p->failed = i;
+    if (st == SIM_EINTR) p->stop = 1;
+    pthread_mutex_unlock(&p->mu);
+}
+
+static void run_one(SimPool *p, size_t i)
+{
+    SimJob *j = &p->jobs[i];
+    ended(p, i, sim_run(j->veh, j->road, &j->opts, j->res, j->err, sizeof j->err));
+}
+
+/* a lane's run */
+typedef struct Slot {
+    SimRun s;
+    size_t job;               /* NONE: idle */
+    int need_k1;              /* k1 not yet counted for the state in the lane */
+} Slot;
+
+typedef struct Lanes {
+    LaneModel lm;
+    Slot slot[LANES];
+    vlane y[VEH_MAXSTATE], k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    LaneRoad road[2], mid;
+} Lanes;
+
+static void lane_road(LaneRoad *in, int l, const Model *m, double t, int ntyre)
+{
+    ModelRoad r;
+    model_road(m, t, &r);
+    for (int k = 0; k < ntyre; k++) { in->r[k][l] = r.r[k]; in->rd[k][l] = r.rd[k]; }
+}
+
+static void lane_idle(Lanes *w, int l)
+{
+    w->slot[l].job = NONE;
+    lanemodel_set(&w->lm, l, NULL);
+    for (int i = 0; i < w->lm.layout->nstate; i++) w->y[i][l] = 0.0;
+}
+
+static void lane_end(SimPool *p, Lanes *w, int l, int st)
+{
+    Slot *sl = &w->slot[l];
+    size_t i = sl->job;
+    ended(p, i, sim_end(&sl->s, st));
+    lane_idle(w, l);
+}
+
+/* put job i into lane l: begun, at its initial state and road; 0, or -1
+ * when the job ended at once (a bad option) */
+static int lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
+{
+    SimJob *j = &p->jobs[i];
+    Slot *sl = &w->slot[l];
+    int st = sim_begin(&sl->s, j->veh, j->road, &j->opts, j->res, j->err, sizeof j->err);
+    if (st != SIM_OK) { ended(p, i, st); return -1; }
+    double y[VEH_MAXSTATE];
+    sim_rk4_start(&sl->s, y);
+    lanemodel_set(&w->lm, l, &sl->s.m);
+    for (int k = 0; k < sl->s.n; k++) w->y[k][l] = y[k];
+    lane_road(now, l, &sl->s.m, sl->s.t, w->lm.layout->ntyre);
+    sl->job = i;
+    sl->need_k1 = 1;
+    return 0;
+}
+
+/* Run class c in lanes until it is spent and its lanes are empty. */
+static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
+{
+    const int N = p->jobs[first].veh->nstate, nt = p->jobs[first].veh->ntyre;
+    LaneRoad *now = &w->road[0], *end = &w->road[1];
+    for (int l = 0; l < LANES; l++) w->slot[l].job = NONE;
+    for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
+    memset(now, 0, sizeof *now);
+    memset(end, 0, sizeof *end);
+    size_t next = first;
+    int spent = 0;
+    for (;;) {
+        /* fill the free lanes */
+        int busy = 0;
+        for (int l = 0; l < LANES; l++) {
+            while (w->slot[l].job == NONE && !spent) {
+                size_t i = next != NONE ? next : take(p, &c);
+                next = NONE;
+                if (i == NONE) { spent = 1; break; }
+                lane_start(p, w, l, i, now);
+            }
+            busy += w->slot[l].job != NONE;
+        }
+        if (!busy) return;
+        lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
+        int freed = 0;
+        for (int l = 0; l < LANES; l++) {
+            Slot *sl = &w->slot[l];
+            if (sl->job == NONE) continue;
+            if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
+            double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+            for (int i = 0; i < N; i++) { y[i] = w->y[i][l]; k1[i] = w->k1[i][l]; }
+            for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
+            for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
+            int over, st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+            if (st != SIM_OK || over) { lane_end(p, w, l, st); freed = 1; }
+        }
+        /* a freed lane takes its next run before the others step on */
+        if (freed && !spent) continue;
+        double tm[LANES], te[LANES], h[LANES], tn[LANES];
+        for (int l = 0; l < LANES; l++) {
+            const SimRun *s = &w->slot[l].s;
+            int on = w->slot[l].job != NONE;
+            h[l] = on ? s->dt : 0.0;
+            tm[l] = on ? s->t + 0.5 * s->dt : 0.0;
+            te[l] = on ? s->t + s->dt : 0.0;
+            tn[l] = on ? sim_rk4_next_t(s) : 0.0;
+        }
+        lanes_road(&w->lm, tm, &w->mid);
+        lanes_road(&w->lm, te, end);
+        lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
+        memcpy(w->y, w->yn, (size_t)N * sizeof w->y[0]);
+        LaneRoad *sw = now; now = end; end = sw;
+        for (int l = 0; l < LANES; l++) {
+            Slot *sl = &w->slot[l];
+            if (sl->job == NONE) continue;
+            sl->s.res->nrhs += 3;
+            /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
+            if (tn[l] != te[l]) lane_road(now, l, &sl->s.m, tn[l], nt);
+            double y[VEH_MAXSTATE];
+            for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+            int st = sim_rk4_stepped(&sl->s, y);
+            if (st != SIM_OK) lane_end(p, w, l, st);
+            else sl->need_k1 = 1;
+        }
+    }
+}
+
+static int worker(void *ctx, size_t k)
+{
+    (void)k;
+    SimPool *p = ctx;
+    Lanes *w = NULL;
+    const Vehicle *layout = NULL;
+    if (p->lanes > 1 && posix_memalign((void **)&w, 64, sizeof *w) != 0) w = NULL;
+    for (;;) {
+        size_t c = NONE, i = take(p, &c);
+        if (i == NONE) break;
+        SimJob *j = &p->jobs[i];
+        if (!w || j->opts.method != SIM_RK4) { run_one(p, i); continue; }
+        if (layout != j->veh) {
+            if (layout) lanemodel_free(&w->lm);
+            layout = NULL;
+            if (lanemodel_init(&w->lm, j->veh) != 0) { run_one(p, i); continue; }
+            layout = j->veh;
+        }
+        run_lanes(p, w, c, i);
+    }
+    if (layout) lanemodel_free(&w->lm);
+    free(w);
+    return 0;
+}
+
+/* classes: RK4 jobs of compatible vehicles share one; any other job has its own */
+static int classify(SimPool *p)
+{
+    size_t *rep = malloc(p->norder * sizeof *rep), nrep = 0;   /* the RK4 classes' first positions */
+    if (!rep) return -1;
+    p->ncls = 0;
+    for (size_t k = 0; k < p->norder; k++) {
+        const SimJob *j = &p->jobs[p->order[k]];
+        size_t c = NONE;
+        int lanes = j->opts.method == SIM_RK4 && p->lanes > 1;
+        for (size_t q = 0; lanes && q < nrep && c == NONE; q++)
+            if (lanes_compatible(p->jobs[p->order[rep[q]]].veh, j->veh)) c = p->cls[rep[q]];
+        if (c == NONE) {
+            c = p->ncls++;
+            p->cnext[c] = k;
+            if (lanes) rep[nrep++] = k;
+        }
+        p->cls[k] = c;
+    }
+    free(rep);
+    return 0;
+}
+
+static void pool_free(SimPool *p)
+{
+    free(p->order); free(p->cls); free(p->cnext); free(p->taken);
+    free(p);
+}
+
+SimPool *sim_pool_start(SimJob *jobs, const size_t *order, size_t norder, int workers, int lanes,
+                        void (*on_done)(void *ctx, size_t job), void *ctx)
+{
+    SimPool *p = calloc(1, sizeof *p);
+    if (!p) return NULL;
+    p->jobs = jobs;
+    p->norder = norder;
+    p->lanes = lanes > 1 ? LANES : 1;
+    p->on_done = on_done;
+    p->ctx = ctx;
+    p->failed = NONE;
+    size_t n1 = norder ? norder : 1;
+    p->order = malloc(n1 * sizeof *p->order);
+    p->cls = malloc(n1 * sizeof *p->cls);
+    p->cnext = malloc(n1 * sizeof *p->cnext);
+    p->taken = calloc(n1, 1);
+    if (!p->order || !p->cls || !p->cnext || !p->taken) { pool_free(p); return NULL; }
+    for (size_t k = 0; k < norder; k++) p->order[k] = order ? order[k] : k;
+    if (classify(p) != 0) { pool_free(p); return NULL; }
+    if (pthread_mutex_init(&p->mu, NULL) != 0) { pool_free(p); return NULL; }
+    if (workers <= 0) workers = batch_cpus();
+    /* a worker per LANES jobs at most: lanes are better filled than threads */
+    size_t per = (size_t)p->lanes, want = (norder + per - 1) / per;
+    if (want < 1) want = 1;
+    if ((size_t)workers > want) workers = (int)want;
+    p->b = batch_start((size_t)workers, workers, worker, p);
+    if (!p->b) { pthread_mutex_destroy(&p->mu); pool_free(p); return NULL; }
+    return p;
+}
+
+int sim_pool_wait(SimPool *p, double timeout, size_t *done)
+{
+    int over = batch_wait(p->b, timeout, NULL);
+    if (done) {
+        pthread_mutex_lock(&p->mu);
+        *done = p->done;
+        pthread_mutex_unlock(&p->mu);
+    }
+    return over;
+}
+
+void sim_pool_cancel(SimPool *p)
+{
+    pthread_mutex_lock(&p->mu);
+    p->stop = 1;
+    pthread_mutex_unlock(&p->mu);
+}
+
+int sim_pool_finish(SimPool *p, size_t *failed)
+{
+    batch_finish(p->b, NULL);
+    int st = BATCH_OK;
+    if (p->failed != NONE) st = p->jobs[p->failed].status;
+    else if (p->done < p->norder) st = BATCH_EINTR;
+    if (failed) *failed = p->failed;
+    pthread_mutex_destroy(&p->mu);
+    pool_free(p);
+    return st;
+}
+
+int sim_pool_run(SimJob *jobs, const size_t *order, size_t norder, int workers, int lanes, size_t *failed)
+{
+    SimPool *p = sim_pool_start(jobs, order, norder, workers, lanes, NULL, NULL);
+    if (!p) { if (failed) *failed = NONE; return BATCH_ENOMEM; }
+    return sim_pool_finish(p, failed);
+}
