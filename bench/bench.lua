@@ -245,8 +245,7 @@ if want(4) then
     for k, c in ipairs(CONF) do
       w[k] = median(ws[k])
       local best = math.min(table.unpack(ws[k]))
-      row("4 batch", fmt("%s, %d runs (5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off), %s, s",
-        name, #jobs, c[1]), fmt("%.2f (%.0fx real time; best of %d: %.2f s, %.0fx)", w[k], sim / w[k], reps, best, sim / best))
+      row("4 batch", fmt("%s, %d runs, %s, s", name, #jobs, c[1]), fmt("%.2f (%.0fx real time; best of %d: %.2f s, %.0fx)", w[k], sim / w[k], reps, best, sim / best))
     end
     row("4 batch", fmt("%s: lanes against one run at a time, 1 worker (speed-up)", name), fmt("%.2f", w[1] / w[2]))
     row("4 batch", fmt("%s: %d workers against 1, lanes (speed-up)", name, NCORES),
@@ -256,6 +255,7 @@ if want(4) then
       d == 0 and "yes (every factor bit for bit)" or fmt("NO: %d values differ", d))
     return sim / w[2]
   end
+  row("4 batch", "the runs", "5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off")
   local paper = batch("paper truck", T)
   local six = batch("tractor6", truck.new("tractor6"))
   row("4 batch", "tractor6 / paper truck, x real time per core with lanes", fmt("%.2f", six / paper))
@@ -414,10 +414,12 @@ end
 local lines = {}
 for _, h in ipairs(head) do lines[#lines + 1] = h end
 lines[#lines + 1] = ""
-lines[#lines + 1] = fmt("| %-" .. wid[1] .. "s | %-" .. wid[2] .. "s | %s", "section", "figure", "value |")
+-- padded by hand: string.format takes widths below 100 only
+local function pad(x, n) return x .. (" "):rep(n - (utf8.len(x) or #x)) end
+lines[#lines + 1] = fmt("| %s | %s | %s", pad("section", wid[1]), pad("figure", wid[2]), "value |")
 lines[#lines + 1] = fmt("|%s|%s|---|", ("-"):rep(wid[1] + 2), ("-"):rep(wid[2] + 2))
 for _, r in ipairs(rows) do
-  lines[#lines + 1] = fmt("| %-" .. wid[1] .. "s | %-" .. wid[2] .. "s | %s |", r[1], r[2], r[3])
+  lines[#lines + 1] = fmt("| %s | %s | %s |", pad(r[1], wid[1]), pad(r[2], wid[2]), r[3])
 end
 local text = table.concat(lines, "\n") .. "\n"
 io.write(text)

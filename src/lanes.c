@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef long long vmask __attribute__((vector_size(LANES * sizeof(double))));
+typedef vlane_mask vmask;
 typedef unsigned long long vbits __attribute__((vector_size(LANES * sizeof(double))));
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)

@@ -13,6 +13,7 @@
 
 enum { LANES = 4 };
 typedef double vlane __attribute__((vector_size(LANES * sizeof(double))));
+typedef long long vlane_mask __attribute__((vector_size(LANES * sizeof(double))));   /* 0 or all bits */
 
 /* a unit's numbers (VehUnit's), one per lane */
 typedef struct LaneUnit {

@@ -133,7 +133,7 @@ static int progress(const SimRun *s, double t)
  * callback */
 static int stepped(SimRun *s, long steps, double t, const double *y)
 {
-    for (int i = 0; i < s->n; i++)
+    for (int i = 0; y && i < s->n; i++)
         if (!(fabs(y[i]) <= BLOWUP)) {
             const Vehicle *v = s->m.veh;
             char name[2 * VEH_NAMELEN];
@@ -191,8 +191,8 @@ void sim_rk4_start(SimRun *s, double *y)
  * (which leaves the trajectory itself unchanged) */
 int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *FT, const double *D, int *over)
 {
-    const double t = s->t, dt = s->dt, eps = s->eps;
-    while (s->j <= s->j1 && s->ts < t + dt - eps) {
+    const double t = s->t, eps = s->eps;
+    while (sim_rk4_due(s)) {
         int st;
         double ts = s->ts;
         if (ts <= t + eps) st = take_sample(s, ts, FT, D, y, k1);

@@ -166,11 +166,14 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             Slot *sl = &w->slot[l];
             if (sl->job == NONE) continue;
             if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
-            double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-            for (int i = 0; i < N; i++) { y[i] = w->y[i][l]; k1[i] = w->k1[i][l]; }
-            for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
-            for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
-            int over, st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+            int over = sl->s.j > sl->s.j1, st = SIM_OK;
+            if (sim_rk4_due(&sl->s)) {
+                double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+                for (int i = 0; i < N; i++) { y[i] = w->y[i][l]; k1[i] = w->k1[i][l]; }
+                for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
+                for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
+                st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+            }
             if (st != SIM_OK || over) { lane_end(p, w, l, st); freed = 1; }
         }
         /* a freed lane takes its next run before the others step on */
@@ -188,6 +191,12 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         lanes_road(&w->lm, te, end);
         lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
         memcpy(w->y, w->yn, (size_t)N * sizeof w->y[0]);
+        /* the blow-up check of every lane at once: |y| <= 1e6, NaN fails */
+        vlane_mask bad = { 0 };
+        for (int i = 0; i < N; i++) {
+            vlane a = (vlane)((vlane_mask)w->y[i] & ~((vlane_mask){ 0 } + (long long)0x8000000000000000ULL));
+            bad |= ~(vlane_mask)(a <= 1e6);
+        }
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
@@ -196,8 +205,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
             if (tn[l] != te[l]) lane_road(now, l, &sl->s.m, tn[l], nt);
             double y[VEH_MAXSTATE];
-            for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-            int st = sim_rk4_stepped(&sl->s, y);
+            if (bad[l]) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+            int st = sim_rk4_stepped(&sl->s, bad[l] ? y : NULL);
             if (st != SIM_OK) lane_end(p, w, l, st);
             else sl->need_k1 = 1;
         }

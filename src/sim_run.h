@@ -53,6 +53,10 @@ void sim_rk4_start(SimRun *s, double *y);
 int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *FT, const double *D,
                     int *over);
 static inline double sim_rk4_next_t(const SimRun *s) { return (double)(s->k + 1) * s->dt; }
+/* 1 when sim_rk4_samples has a sample to take at this t */
+static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts < s->t + s->dt - s->eps; }
+/* y NULL: the caller has checked that every coordinate is finite and within
+ * the blow-up limit */
 int sim_rk4_stepped(SimRun *s, const double *y);
 
 #endif

@@ -67,7 +67,7 @@ static Vehicle *beam(int n, int variant, char *err, size_t errlen)
         snprintf(t->name, sizeof t->name, "t%d", i + 1);
         snprintf(t->body, sizeof t->body, "body");
         t->x = 1.3 * i; t->y = 0.0; t->k = 8e5 * (1.0 + 0.1 * variant); t->c = 2e3; t->track = 0;
-        if (i == 1) t->footprint = 0.2;
+        if (i == 1 && variant == 1) t->footprint = 0.2;   /* one lane reads its road by model_road */
     }
     Vehicle *v = vehicle_new(d, err, errlen);
     free(d);
@@ -292,6 +292,36 @@ TEST(pool_reports_the_lowest_failing_job)
     for (int k = 0; k < 3; k++) road_free(road[k]);
 }
 
+/* a run that blows up in a lane ends with sim_run's status and message; the others run on */
+TEST(pool_blow_up_in_a_lane_is_sim_runs)
+{
+    char err[300];
+    Vehicle *veh[5] = { paper(0, err, sizeof err), paper(1, err, sizeof err), paper(2, err, sizeof err),
+                        paper(3, err, sizeof err), paper(0, err, sizeof err) };
+    Road *road[3];
+    for (int k = 0; k < 3; k++) road[k] = random_road(0.02, err, sizeof err);
+    for (int k = 0; k < 5; k++) if (!veh[k]) { CHECK(0, "%s", err); return; }
+    SimJob job[NJOB], ref;
+    mixed_jobs(job, veh, road, NULL);
+    for (int i = 0; i < NJOB; i++) job[i].opts.method = SIM_RK4;
+    job[3].opts.dt = 0.02;                          /* unstable: the friction mode */
+    job[3].opts.unchecked_dt = 1;
+    ref = job[3];
+    ref.res = calloc(1, sizeof *ref.res);
+    ref.status = sim_run(ref.veh, ref.road, &ref.opts, ref.res, ref.err, sizeof ref.err);
+    size_t failed = 0;
+    int st = sim_pool_run(job, NULL, NJOB, 1, LANES, &failed);
+    CHECK(ref.status == SIM_EBLOWUP, "the reference blows up (%d: %s)", ref.status, ref.err);
+    CHECK(st == SIM_EBLOWUP && failed == 3 && strcmp(job[3].err, ref.err) == 0,
+          "status %d, job %zu: '%s' against '%s'", st, failed, job[3].err, ref.err);
+    for (int i = 0; i < 3; i++) CHECK(job[i].status == SIM_OK, "job %d: %s", i, job[i].err);
+    for (int i = 0; i < NJOB; i++) { sim_result_free(job[i].res); free(job[i].res); }
+    sim_result_free(ref.res);
+    free(ref.res);
+    for (int k = 0; k < 5; k++) vehicle_unref(veh[k]);
+    for (int k = 0; k < 3; k++) road_free(road[k]);
+}
+
 /* the friction's tanh: the bound the manual states, odd, NaN and the limits */
 TEST(friction_tanh_within_its_bound)
 {
@@ -318,6 +348,7 @@ int main(void)
     RUN(only_layouts_that_compile_alike_share_lanes);
     RUN(pool_gives_every_job_sim_runs_result_bit_for_bit);
     RUN(pool_reports_the_lowest_failing_job);
+    RUN(pool_blow_up_in_a_lane_is_sim_runs);
     RUN(friction_tanh_within_its_bound);
     return ctest_failed != 0;
 }
