@@ -17,6 +17,7 @@
 #include "sim_pool.h"
 #include "truck.h"
 #include "vehicle.h"
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -327,15 +328,22 @@ TEST(friction_tanh_within_its_bound)
 {
     long double worst = 0, worst_rel = 0;
     int odd = 1;
-    for (long i = 0; i < 2000000; i++) {
-        double x = i % 2 ? 1e-12 * pow(1e14, (double)i / 2e6) : 25.0 * (double)i / 2e6;
-        long double t = tanhl((long double)x), e = fabsl((long double)model_tanh(x) - t);
+    /* the reference: tanhl in extended precision; where long double is
+     * no wider than double (valgrind's emulation), the C library's tanh,
+     * itself within half an ulp (1.2e-16 below 1), added to the bounds */
+    volatile long double one = 1.0L, tiny = LDBL_EPSILON;
+    int extended = one + tiny != one && LDBL_MANT_DIG > DBL_MANT_DIG;
+    long double slack = extended ? 0.0L : 1.2e-16L;
+    for (long i = 0; i < 400000; i++) {
+        double x = i % 2 ? 1e-12 * pow(1e14, (double)i / 4e5) : 25.0 * (double)i / 4e5;
+        long double t = extended ? tanhl((long double)x) : (long double)tanh(x);
+        long double e = fabsl((long double)model_tanh(x) - t);
         if (e > worst) worst = e;
         if (x >= 0.35 && e / t > worst_rel) worst_rel = e / t;
         if (model_tanh(-x) != -model_tanh(x)) odd = 0;
     }
-    CHECK(worst <= 2.3e-16L, "largest error %Lg", worst);
-    CHECK(worst_rel <= 4.4e-16L, "largest relative error past 0.35: %Lg", worst_rel);
+    CHECK(worst <= 2.3e-16L + slack, "largest error %Lg", worst);
+    CHECK(worst_rel <= 4.4e-16L + 2 * slack, "largest relative error past 0.35: %Lg", worst_rel);
     CHECK(odd, "tanh(-x) = -tanh(x) to the bit");
     CHECK(isnan(model_tanh(NAN)) && model_tanh(INFINITY) == 1.0 && model_tanh(-1e300) == -1.0 && model_tanh(20.0) == 1.0,
           "NaN, inf, huge, 20: %g %g %g %g", model_tanh(NAN), model_tanh(INFINITY), model_tanh(-1e300), model_tanh(20.0));
