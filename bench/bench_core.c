@@ -186,8 +186,8 @@ int main(void)
     }
 
     double rhs[REPS], rhsf[REPS], prhs[REPS], prhsf[REPS], road[REPS], th[REPS], rk[REPS], prk[REPS];
-    int passes = 50;
-    double calls = (double)passes * kept, sim_s = 30.0;
+    int passes = getenv("BENCH_CORE_PASSES") ? atoi(getenv("BENCH_CORE_PASSES")) : 50;   /* 1: under callgrind */
+    double calls = (double)passes * kept, sim_s = getenv("BENCH_CORE_SIM") ? atof(getenv("BENCH_CORE_SIM")) : 30.0;
     for (int rep = 0; rep < REPS; rep++) {
         double dy[NS], FT[16], D[16], acc = 0.0;
         double t0 = now();
