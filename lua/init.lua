@@ -9,7 +9,7 @@
 local lazy_names = {
   report = { "columns", "csv", "json", "number", "print", "table", "write" },
   plot = { "curves", "fleet", "frf", "gnuplot", "iri", "roadfriendly", "series" },
-  sweep = { "column", "crossing", "mean_sd", "metrics", "run", "safe_speed" },
+  sweep = { "column", "crossing", "mean_sd", "metrics", "run", "safe_speed", "safe_speeds" },
 }
 for _, name in ipairs { "report", "plot", "sweep" } do
   local proxy = {}

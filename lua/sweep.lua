@@ -247,8 +247,9 @@ function M.run(o)
   return collect(o, make_vehicles(fname, o), make_roads(fname, o), speeds, fname)
 end
 
--- the jobs of vehicles x road specs (x seeds) x speeds, run and averaged
-collect = function(o, vehicles, specs, speeds, fname)
+-- the jobs of vehicles x road specs (x seeds) x speeds, and the groups of
+-- jobs (the seeds of one point) that make one row each
+local function plan(o, vehicles, specs, speeds)
   local jobs, groups = {}, {}
   for _, veh in ipairs(vehicles) do
     for _, spec in ipairs(specs) do
@@ -265,11 +266,17 @@ collect = function(o, vehicles, specs, speeds, fname)
       end
     end
   end
-  local results = run_jobs(jobs, o, "sweep", fname)
+  return jobs, groups
+end
+
+-- the rows of the groups, seeds averaged; results[k] is job k's (offset: where
+-- the groups' jobs start in results, when several plans ran in one batch)
+local function rows_of(o, groups, results, offset)
+  offset = offset or 0
   local rows = {}
   for i, g in ipairs(groups) do
     local res = {}
-    for k = g.first, g.last do res[#res + 1] = results[k] end
+    for k = g.first, g.last do res[#res + 1] = results[offset + k] end
     local row = { truck = g.veh.index, label = g.veh.label, family = g.veh.family, multiplier = g.veh.multiplier,
                   class = g.spec.label, speed = g.speed }
     aggregate(row, res, o.wheels)
@@ -284,6 +291,12 @@ collect = function(o, vehicles, specs, speeds, fname)
   end
   rows.columns = cols   -- display order for report.*; not data (report.json leaves it out)
   return rows
+end
+
+-- the jobs of vehicles x road specs (x seeds) x speeds, run and averaged
+collect = function(o, vehicles, specs, speeds, fname)
+  local jobs, groups = plan(o, vehicles, specs, speeds)
+  return rows_of(o, groups, run_jobs(jobs, o, "sweep", fname))
 end
 
 -- safe speed -------------------------------------------------------------------
@@ -313,100 +326,157 @@ local function violation(row, limits)
 end
 
 local safe_known = { truck = 1, class = 1, road = 1, seeds = 1, sim = 1, limits = 1, accept = 1, range = 1, tol = 1, scan = 1,
-  workers = 1, quiet = 1, progress = 1 }
+  known = 1, workers = 1, quiet = 1, progress = 1 }
 
--- sweep.safe_speed{truck=, class=, ...} -> speed (km/h) or nil, info
-function M.safe_speed(o)
-  local fname = "sweep.safe_speed"
-  if type(o) ~= "table" then error(fmt("%s: argument must be a table of options (got %s)", fname, type(o)), 2) end
+-- a string equal for two searches exactly when they run the same simulations:
+-- the truck (by identity), the class, the road options, the seeds and the
+-- simulate options (plain tables by content, keys sorted)
+local function identity(v)
+  if type(v) == "string" then return fmt("%q", v) end
+  if type(v) == "number" then return fmt("%.17g", v) end
+  if type(v) ~= "table" or getmetatable(v) ~= nil then return tostring(v) end
+  local keys = {}
+  for k in pairs(v) do keys[#keys + 1] = k end
+  table.sort(keys, function(a, b) return identity(a) < identity(b) end)
+  local parts = {}
+  for i, k in ipairs(keys) do parts[i] = identity(k) .. "=" .. identity(v[k]) end
+  return "{" .. table.concat(parts, ",") .. "}"
+end
+
+-- one search's options, checked (messages start with fname), and what it
+-- runs: its grid, its roads (made once per identity: roads[key]) and truck
+local function safe_setup(fname, o, roads)
+  if type(o) ~= "table" then error(fmt("%s: argument must be a table of options (got %s)", fname, type(o)), 0) end
   check_options(fname, o, safe_known)
   if o.accept ~= nil and type(o.accept) ~= "function" then
-    error(fmt("%s: option 'accept' must be a function(row) -> ok, why (got %s)", fname, type(o.accept)), 2)
+    error(fmt("%s: option 'accept' must be a function(row) -> ok, why (got %s)", fname, type(o.accept)), 0)
   end
   local limits = o.limits or (o.accept and {} or { kdmin = 0.5, kdmax = 1.5 })
   if type(limits) ~= "table" or (next(limits) == nil and not o.accept) then
-    error(fmt("%s: option 'limits' must be a table like {kdmin = 0.5, kdmax = 1.5}", fname), 2)
+    error(fmt("%s: option 'limits' must be a table like {kdmin = 0.5, kdmax = 1.5}", fname), 0)
   end
   for k, v in pairs(limits) do
     if not limit_names[k] then
-      error(fmt("%s: unknown limit '%s' (did you mean '%s'?)", fname, tostring(k), suggest(k, limit_names)), 2)
+      error(fmt("%s: unknown limit '%s' (did you mean '%s'?)", fname, tostring(k), suggest(k, limit_names)), 0)
     end
     if type(v) ~= "number" or v ~= v then
-      error(fmt("%s: limit '%s' must be a number (got %s)", fname, k, tostring(v)), 2)
+      error(fmt("%s: limit '%s' must be a number (got %s)", fname, k, tostring(v)), 0)
     end
   end
-  local range = o.range or { 10, 120 }
+  local list = type(o.scan) == "table" and o.scan or nil
+  if list then
+    local good = #list >= 2
+    for i, v in ipairs(list) do
+      if type(v) ~= "number" or not (v > 0) or (i > 1 and not (v > list[i - 1])) then good = false end
+    end
+    if not good then
+      error(fmt("%s: option 'scan' as a list must hold two or more ascending speeds in km/h", fname), 0)
+    end
+  end
+  local range = o.range or (list and { list[1], list[#list] }) or { 10, 120 }
   if type(range) ~= "table" or type(range[1]) ~= "number" or type(range[2]) ~= "number"
      or not (range[1] > 0) or not (range[2] > range[1]) or not (range[2] <= 300) then
-    error(fmt("%s: option 'range' must be {lo, hi} in km/h with 0 < lo < hi <= 300", fname), 2)
+    error(fmt("%s: option 'range' must be {lo, hi} in km/h with 0 < lo < hi <= 300", fname), 0)
+  end
+  if list and (list[1] ~= range[1] or list[#list] ~= range[2]) then
+    error(fmt("%s: option 'range' must be the first and last speed of the list 'scan' ({%g, %g}), or not given", fname,
+      list[1], list[#list]), 0)
   end
   local tol = o.tol or 1
   if type(tol) ~= "number" or not (tol > 0) then
-    error(fmt("%s: option 'tol' must be > 0 km/h (got %s)", fname, tostring(tol)), 2)
+    error(fmt("%s: option 'tol' must be > 0 km/h (got %s)", fname, tostring(tol)), 0)
   end
-  if o.scan ~= nil and (type(o.scan) ~= "number" or not (o.scan >= tol) or o.scan > range[2] - range[1]) then
-    error(fmt("%s: option 'scan' must be a step in km/h between 'tol' and the width of 'range' (got %s)",
-      fname, tostring(o.scan)), 2)
+  if o.scan ~= nil and not list and (type(o.scan) ~= "number" or not (o.scan >= tol) or o.scan > range[2] - range[1]) then
+    error(fmt("%s: option 'scan' must be a step in km/h between 'tol' and the width of 'range', or a list of speeds "
+      .. "(got %s)", fname, tostring(o.scan)), 0)
   end
   check_sim(fname, o.sim)
   if o.class ~= nil and type(o.class) ~= "string" and type(o.class) ~= "table" then
-    error(fmt("%s: option 'class' must be a class letter or a table of road.iso8608 options", fname), 2)
+    error(fmt("%s: option 'class' must be a class letter or a table of road.iso8608 options", fname), 0)
   end
-  local rows_at, evaluated = {}, {}
-  local base = { classes = { o.class or "C" }, road = o.road, seeds = o.seeds or 4 }
-  local specs = make_roads(fname, base)          -- generated once, reused at every speed
-  local vehicles = { { truck = o.truck or truck.new(), index = 1, label = "truck" } }
-  local function eval(speeds)
-    local need = {}
-    for _, v in ipairs(speeds) do if not rows_at[v] then need[#need + 1] = v end end
-    if #need == 0 then return end
-    for _, row in ipairs(collect(o, vehicles, specs, need, fname)) do
-      row.why = violation(row, limits)
-      if row.why == nil and o.accept then
-        local ok, good, why = pcall(o.accept, row)
-        if not ok then error(fmt("%s: option 'accept' failed at %g km/h: %s", fname, row.speed, tostring(good)), 0) end
-        if not good then row.why = why and tostring(why) or "rejected by 'accept'" end
+  if o.known ~= nil then
+    if type(o.known) ~= "table" then error(fmt("%s: option 'known' must be a list of sweep rows", fname), 0) end
+    for i, r in ipairs(o.known) do
+      if type(r) ~= "table" or type(r.speed) ~= "number" then
+        error(fmt("%s: option 'known'[%d] must be a sweep row (a table with 'speed')", fname, i), 0)
       end
-      row.ok = row.why == nil
-      rows_at[row.speed] = row
-      evaluated[#evaluated + 1] = row
     end
+  end
+  local grid
+  if list then
+    grid = copy(list)
+  elseif o.scan then
+    grid = {}
+    local v = range[1]
+    while v < range[2] - 1e-9 do grid[#grid + 1] = v; v = v + o.scan end
+    grid[#grid + 1] = range[2]
+  end
+  local t = o.truck or truck.new()
+  local key = identity { t, o.class or "C", o.road or {}, o.seeds or 4, o.sim or {} }
+  -- the roads are generated once and reused at every speed
+  roads[key] = roads[key] or make_roads(fname, { classes = { o.class or "C" }, road = o.road, seeds = o.seeds or 4 })
+  return { o = o, fname = fname, limits = limits, range = range, tol = tol, grid = grid, key = key, specs = roads[key],
+           vehicles = { { truck = t, index = 1, label = "truck" } } }
+end
+
+-- one search (run as a coroutine by run_searches): eval(speeds) yields the
+-- speeds it has no row for yet and is resumed with their rows.
+-- The safe speed is the highest speed below which every speed holds: with a
+-- grid ('scan'), the bisection runs between the lowest grid speed at which a
+-- limit fails and the grid speed below it, so a band that holds again
+-- higher up (the factors dip near 50 km/h) never raises it.
+local function safe_search(s)
+  local o, fname = s.o, s.fname
+  local rows_at, evaluated = {}, {}
+  local function judge(row)
+    row.why = violation(row, s.limits)
+    if row.why == nil and o.accept then
+      local ok, good, why = pcall(o.accept, row)
+      if not ok then error(fmt("%s: option 'accept' failed at %g km/h: %s", fname, row.speed, tostring(good)), 0) end
+      if not good then row.why = why and tostring(why) or "rejected by 'accept'" end
+    end
+    row.ok = row.why == nil
+    rows_at[row.speed] = row
+    evaluated[#evaluated + 1] = row
+  end
+  local function eval(speeds)
+    local need, seen = {}, {}
+    for _, v in ipairs(speeds) do
+      if not rows_at[v] and not seen[v] then need[#need + 1] = v; seen[v] = true end
+    end
+    if #need > 0 then for _, row in ipairs(coroutine.yield(need)) do judge(row) end end
   end
   local function row_at(v) return rows_at[v] end
-  local lo, hi = range[1], range[2]
-  local info = { limits = limits, range = { lo, hi }, tol = tol, evaluated = evaluated, class = specs[1].label,
+  local lo, hi = s.range[1], s.range[2]
+  local tol = s.tol
+  local info = { limits = s.limits, range = { lo, hi }, tol = tol, evaluated = evaluated, class = s.specs[1].label,
                  scan = o.scan or nil }
   local function sorted() table.sort(evaluated, function(a, b) return a.speed < b.speed end) end
-  if o.scan then
-    -- one batch over a grid; then bisect above the highest speed that holds
-    local grid, v = {}, lo
-    while v < hi - 1e-9 do grid[#grid + 1] = v; v = v + o.scan end
-    grid[#grid + 1] = hi
-    eval(grid)
-    local best
-    for i = #grid, 1, -1 do if row_at(grid[i]).ok then best = i; break end end
+  local function top()
+    info.speed, info.note = hi, "every limit holds up to the top of the range"
     sorted()
-    if best == #grid then
-      info.speed, info.note = hi, "every limit holds up to the top of the range"
-      return hi, info
-    elseif best == nil then
-      info.limited_by = row_at(lo).why
-      info.note = "a limit is broken at every scanned speed, the lowest: " .. row_at(lo).why
-      return nil, info
+    return hi, info
+  end
+  local function none()
+    info.limited_by, info.fails_at = row_at(lo).why, lo
+    info.note = "a limit is broken already at the bottom of the range: " .. row_at(lo).why
+    sorted()
+    return nil, info
+  end
+  if s.grid then
+    eval(s.grid)
+    local first
+    for i, v in ipairs(s.grid) do if not row_at(v).ok then first = i; break end end
+    if first == nil then return top() end
+    if first == 1 then return none() end
+    for i = first + 1, #s.grid do
+      if row_at(s.grid[i]).ok then info.holds_again = s.grid[i]; break end
     end
-    lo, hi = grid[best], grid[best + 1]
+    lo, hi = s.grid[first - 1], s.grid[first]
   else
     eval { lo, hi }
-    sorted()
-    if row_at(hi).ok then
-      info.speed, info.note = hi, "every limit holds up to the top of the range"
-      return hi, info
-    end
-    if not row_at(lo).ok then
-      info.note = "a limit is broken already at the bottom of the range: " .. row_at(lo).why
-      info.limited_by = row_at(lo).why
-      return nil, info
-    end
+    if row_at(hi).ok then return top() end
+    if not row_at(lo).ok then return none() end
   end
   while hi - lo > tol do
     local mid = lo + (hi - lo) / 2
@@ -416,15 +486,130 @@ function M.safe_speed(o)
     eval { mid }
     if row_at(mid).ok then lo = mid else hi = mid end
   end
-  info.speed, info.limited_by = lo, row_at(hi).why
+  info.speed, info.limited_by, info.fails_at = lo, row_at(hi).why, hi
   info.note = fmt("limits hold at %g km/h and fail at %g km/h (%s)", lo, hi, row_at(hi).why)
   sorted()
   return lo, info
 end
 
--- sweep.crossing(rows, x, y, level [, where]) -> x at which column y first
--- crosses level (linear interpolation between rows sorted by x), or nil
-function M.crossing(rows, x, y, level, where)
+-- the searches (from safe_setup) stepped together: each step gathers the
+-- speeds every unfinished search asks for and runs them as one batch (a speed
+-- that searches of one identity ask for runs once, and is run at most once
+-- per call); each search gets rows of its own (copies), so what it marks
+-- (ok, why) is its own.  Sets s.speed and s.info.
+local function run_searches(searches, o, label, fname)
+  local cache = {}   -- cache[key][speed] = the row as computed or given in 'known'
+  for _, s in ipairs(searches) do
+    local c = cache[s.key] or {}
+    cache[s.key] = c
+    local spec = s.specs[1]
+    for _, r in ipairs(s.o.known or {}) do
+      if r.class == spec.label and r.seeds == #spec.roads and c[r.speed] == nil then c[r.speed] = r end
+    end
+  end
+  local function resume(s, arg)
+    local ok, a, b = coroutine.resume(s.co, arg)
+    if not ok then error(a, 0) end
+    if coroutine.status(s.co) == "dead" then s.need, s.speed, s.info = nil, a, b else s.need = a end
+  end
+  for _, s in ipairs(searches) do
+    s.co = coroutine.create(safe_search)
+    resume(s, s)
+  end
+  while true do
+    local jobs, plans, planned = {}, {}, {}
+    for _, s in ipairs(searches) do
+      for _, v in ipairs(s.need or {}) do
+        local id = s.key .. "@" .. fmt("%.17g", v)
+        if cache[s.key][v] == nil and not planned[id] then
+          local j, groups = plan(s.o, s.vehicles, s.specs, { v })
+          plans[#plans + 1] = { s = s, speed = v, groups = groups, offset = #jobs }
+          for _, job in ipairs(j) do jobs[#jobs + 1] = job end
+          planned[id] = true
+        end
+      end
+    end
+    if #jobs > 0 then
+      local results = run_jobs(jobs, o, label, fname)
+      for _, p in ipairs(plans) do cache[p.s.key][p.speed] = rows_of(p.s.o, p.groups, results, p.offset)[1] end
+    end
+    local waiting = false
+    for _, s in ipairs(searches) do
+      if s.need then
+        local rows = {}
+        for i, v in ipairs(s.need) do rows[i] = copy(cache[s.key][v]) end
+        waiting = true
+        resume(s, rows)
+      end
+    end
+    if not waiting then return end
+  end
+end
+
+-- a search's bad option is its caller's error, raised at the caller's line
+local function setup_at_caller(...)
+  local ok, s = pcall(safe_setup, ...)
+  if not ok then error((tostring(s):gsub("^[^:\n]*:%d+: ", "")), 3) end
+  return s
+end
+
+-- sweep.safe_speed{truck=, class=, ...} -> speed (km/h) or nil, info
+function M.safe_speed(o)
+  local s = setup_at_caller("sweep.safe_speed", o, {})
+  run_searches({ s }, o, "sweep", "sweep.safe_speed")
+  return s.speed, s.info
+end
+
+-- sweep.safe_speeds{search, search, ..., OPTION = default, ...} -> infos: the
+-- searches of sweep.safe_speed stepped together, one batch per step;
+-- infos[i] is what sweep.safe_speed returns as info for search i (speed:
+-- info.speed)
+local call_only = { workers = 1, quiet = 1, progress = 1 }
+function M.safe_speeds(o)
+  local fname = "sweep.safe_speeds"
+  if type(o) ~= "table" then error(fmt("%s: argument must be a table of searches (got %s)", fname, type(o)), 2) end
+  local defaults = {}
+  for k, v in pairs(o) do
+    if math.type(k) ~= "integer" then
+      if type(k) ~= "string" or not safe_known[k] then
+        error(fmt("%s: unknown option '%s' (did you mean '%s'?)", fname, tostring(k), suggest(k, safe_known)), 2)
+      end
+      if not call_only[k] then defaults[k] = v end
+    elseif k < 1 or k > #o then
+      error(fmt("%s: the searches must be a list 1..n (index %d)", fname, k), 2)
+    end
+  end
+  if #o == 0 then error(fmt("%s: give one or more searches (tables of sweep.safe_speed options)", fname), 2) end
+  local shared = defaults.truck
+  local searches, roads = {}, {}
+  for i, so in ipairs(o) do
+    local sname = fmt("%s: search %d", fname, i)
+    if type(so) ~= "table" then error(fmt("%s must be a table of sweep.safe_speed options (got %s)", sname, type(so)), 2) end
+    local merged = copy(defaults)
+    for k, v in pairs(so) do
+      if call_only[k] then error(fmt("%s: option '%s' is one of the call, not of a search", sname, k), 2) end
+      merged[k] = v
+    end
+    if merged.truck == nil then
+      shared = shared or truck.new()   -- one default truck: searches of one road share their runs
+      merged.truck = shared
+    end
+    searches[i] = setup_at_caller(sname, merged, roads)
+  end
+  run_searches(searches, o, "safe speeds", fname)
+  local infos = {}
+  for i, s in ipairs(searches) do infos[i] = s.info end
+  return infos
+end
+
+-- sweep.crossing(rows, x, y, level [, where [, direction]]) -> x, "up" or
+-- "down": the first x (rows sorted by x) at which column y passes level,
+-- linearly interpolated, or nil.  "up" is from below level to at or above it,
+-- "down" the reverse; direction keeps only one kind (default: either).  The
+-- first row is never a crossing (a curve that starts above the level has no
+-- rising crossing until it has fallen below it); a NaN breaks the curve.
+local directions = { up = true, down = true }
+function M.crossing(rows, x, y, level, where, direction)
   local fname = "sweep.crossing"
   if type(rows) ~= "table" then error(fmt("%s: argument 'rows' must be a row table (got %s)", fname, type(rows)), 2) end
   if type(x) ~= "string" or type(y) ~= "string" then
@@ -435,6 +620,9 @@ function M.crossing(rows, x, y, level, where)
   end
   if where ~= nil and type(where) ~= "table" then
     error(fmt("%s: argument 'where' must be a table of column = value (got %s)", fname, type(where)), 2)
+  end
+  if direction ~= nil and not directions[direction] then
+    error(fmt("%s: argument 'direction' must be \"up\" or \"down\" (got %s)", fname, tostring(direction)), 2)
   end
   local pts = {}
   for i, r in ipairs(rows) do
@@ -448,14 +636,15 @@ function M.crossing(rows, x, y, level, where)
     end
   end
   table.sort(pts, function(a, b) return a[x] < b[x] end)
-  for i = 1, #pts do
-    local y1 = pts[i][y]
-    if y1 == level then return pts[i][x] end
-    if i > 1 then
-      local y0 = pts[i - 1][y]
-      if (y0 < level) ~= (y1 < level) and y0 == y0 and y1 == y1 then
+  for i = 2, #pts do
+    local y0, y1 = pts[i - 1][y], pts[i][y]
+    if y0 == y0 and y1 == y1 and (y0 < level) ~= (y1 < level) then
+      local dir = y0 < level and "up" or "down"
+      if direction == nil or direction == dir then
         local x0, x1 = pts[i - 1][x], pts[i][x]
-        return x0 + (level - y0) * (x1 - x0) / (y1 - y0)
+        if y1 == level then return x1, dir end
+        if y0 == level then return x0, dir end
+        return x0 + (level - y0) * (x1 - x0) / (y1 - y0), dir
       end
     end
   end

@@ -12,9 +12,11 @@ local real = { simulate_batch = simulate_batch, road = road, truck = truck, vrsh
 local LEVEL = { A = 1, B = 2, C = 4, D = 8, E = 16 }
 
 -- stand-in: dlc of axle a = LEVEL * (1 + seed/10) * KT * v/1000 * (1 + a/10)
--- class "N": not monotonic in speed, safe below 40 km/h and between 70 and 90 km/h
+-- class "N": not monotonic in speed, safe below 40 km/h and between 70 and 90 km/h;
+-- class "M": safe everywhere but in a band 40 <= v < 50 km/h
 local function mock_dlc(class, seed, kt, v, a)
   if class == "N" then return (v < 40 or (v > 70 and v < 90)) and 0.1 or 0.5 end
+  if class == "M" then return (v >= 40 and v < 50) and 0.5 or 0.1 end
   return LEVEL[class] * (1 + seed / 10) * kt * v / 1000 * (1 + a / 10)
 end
 local calls
@@ -124,13 +126,33 @@ test("sweep.safe_speed: bisection to 1 km/h on the seed-averaged metric", functi
     check(top == 40 and itop.note:find("top of the range"), "top: %s", tostring(top))
     local none, inone = sweep.safe_speed { class = "E", range = { 100, 120 }, progress = false }
     check(none == nil and inone.note:find("bottom of the range"), "bottom: %s", tostring(none))
-    -- not monotonic: bisection finds the first boundary, a 10 km/h scan the highest safe band
+    -- not monotonic: the safe speed is the highest below which every speed holds; a band
+    -- that holds again higher up (N: 70-90 km/h) does not raise it
     local vb = sweep.safe_speed { class = "N", seeds = 1, progress = false }
     check(vb == 39, "bisection on class N: %s, expected 39", tostring(vb))
     calls.jobs = {}
     local vs, is = sweep.safe_speed { class = "N", seeds = 1, scan = 10, progress = false }
-    check(vs == 89 and is.scan == 10, "scan on class N: %s, expected 89", tostring(vs))
+    check(vs == 39 and is.scan == 10 and is.fails_at == 40 and is.holds_again == 80,
+      "scan on class N: %s (fails at %s, holds again at %s), expected 39, 40, 80", tostring(vs), tostring(is.fails_at),
+      tostring(is.holds_again))
     check(#is.evaluated == 12 + 4 and #calls.jobs == #is.evaluated, "%d speeds evaluated", #is.evaluated)
+    -- plain bisection cannot see a failing band between two speeds that hold; the scan does
+    local vm = sweep.safe_speed { class = "M", seeds = 1, progress = false }
+    check(vm == 120, "bisection on class M: %s, expected 120 (both ends hold)", tostring(vm))
+    local vms, ims = sweep.safe_speed { class = "M", seeds = 1, scan = 10, progress = false }
+    check(vms == 39 and ims.holds_again == 50, "scan on class M: %s, expected 39", tostring(vms))
+    -- a list of speeds as the grid: the range is its ends
+    local vl, il = sweep.safe_speed { class = "M", seeds = 1, scan = { 20, 35, 45, 72, 100 }, progress = false }
+    check(vl == 39 and il.range[1] == 20 and il.range[2] == 100 and il.fails_at == 40, "list scan on class M: %s",
+      tostring(vl))
+    -- rows already run ('known') are used, not run again: only the bisection's speeds run
+    local known = sweep.run { classes = { "M" }, seeds = 1, speeds = { 20, 35, 45, 72, 100 }, progress = false }
+    calls.jobs = {}
+    local vk, ik = sweep.safe_speed { class = "M", seeds = 1, scan = { 20, 35, 45, 72, 100 }, known = known,
+      progress = false }
+    check(vk == 39 and #ik.evaluated == #il.evaluated and #calls.jobs == #il.evaluated - 5,
+      "known rows: %s, %d evaluated, %d jobs", tostring(vk), #ik.evaluated, #calls.jobs)
+    check(known[1].ok == nil and known[1].why == nil, "the known rows are not marked")
     -- a custom acceptance test instead of limits: kdmin estimated as 1 - 1.9 dlc on every axle >= 0.6
     local vacc, iacc = sweep.safe_speed { class = "C", progress = false, accept = function(row)
       for a = 1, 5 do if 1 - 1.9 * row["dlc" .. a] < 0.6 then return false, "1 - 1.9 dlc < 0.6 on axle " .. a end end
@@ -140,6 +162,80 @@ test("sweep.safe_speed: bisection to 1 km/h on the seed-averaged metric", functi
           "accept: %s (%s)", tostring(vacc), tostring(iacc.limited_by))
     local va = sweep.safe_speed { class = "A", scan = 10, range = { 10, 40 }, progress = false }
     check(va == 40, "scan, whole range safe: %s", tostring(va))
+  end)
+end)
+
+test("sweep.safe_speeds: the searches of sweep.safe_speed stepped together, one batch per step", function()
+  with_mocks(function()
+    local function fit06(row)
+      for a = 1, 5 do if 1 - 1.9 * row["dlc" .. a] < 0.6 then return false, "1 - 1.9 dlc < 0.6 on axle " .. a end end
+      return true
+    end
+    -- searches of different roads first (no run shared), then ones that share roads and speeds
+    local distinct = { { class = "C" }, { class = "D", scan = 10 }, { class = "N", seeds = 1, scan = 10 },
+      { class = "M", seeds = 1 }, { class = "E", range = { 100, 120 } }, { class = "A", range = { 10, 40 } } }
+    local shared = { { class = "C" }, { class = "C", accept = fit06 }, { class = "C", tol = 5, range = { 10, 110 } },
+      { class = "C", limits = { kdmax = 1.2 } }, { class = "N", seeds = 1, scan = { 10, 30, 45, 80, 120 } } }
+    for _, set in ipairs { distinct, shared } do
+      local alone, steps, jobs = {}, 0, 0
+      for i, so in ipairs(set) do
+        calls.batches, calls.jobs = 0, {}
+        local o = {}
+        for k, v in pairs(so) do o[k] = v end
+        o.progress = false
+        local v, info = sweep.safe_speed(o)
+        alone[i] = { speed = v, info = info }
+        steps, jobs = math.max(steps, calls.batches), jobs + #calls.jobs
+      end
+      calls.batches, calls.jobs = 0, {}
+      local many = { progress = false }
+      for i, so in ipairs(set) do many[i] = so end
+      local infos = sweep.safe_speeds(many)
+      check(#infos == #set, "%d results for %d searches", #infos, #set)
+      for i, a in ipairs(alone) do
+        local b = infos[i]
+        check(b.speed == a.speed and b.limited_by == a.info.limited_by and b.note == a.info.note
+          and b.fails_at == a.info.fails_at and b.holds_again == a.info.holds_again,
+          "search %d: %s (%s), alone %s (%s)", i, tostring(b.speed), tostring(b.note), tostring(a.speed), tostring(a.info.note))
+        check(#b.evaluated == #a.info.evaluated, "search %d: %d rows, alone %d", i, #b.evaluated, #a.info.evaluated)
+        for k, r in ipairs(a.info.evaluated) do
+          local q = b.evaluated[k]
+          check(q.speed == r.speed and q.ok == r.ok and q.why == r.why and q.dlc5 == r.dlc5 and q.kdmin2_sd == r.kdmin2_sd,
+            "search %d, row %d (%g km/h) differs", i, k, r.speed)
+        end
+      end
+      if set == distinct then
+        check(calls.batches == steps and #calls.jobs == jobs, "%d batches and %d jobs; alone at most %d steps and %d jobs",
+          calls.batches, #calls.jobs, steps, jobs)
+      else
+        -- a speed asked for by several searches of one road runs once
+        check(calls.batches <= steps and #calls.jobs < jobs, "%d batches, %d jobs; alone %d steps, %d jobs",
+          calls.batches, #calls.jobs, steps, jobs)
+        local seen = {}
+        for _, j in ipairs(calls.jobs) do
+          check(not seen[j], "job %s ran twice", j)
+          seen[j] = true
+        end
+      end
+    end
+    -- options outside the list are every search's defaults; a search's own win
+    local d = sweep.safe_speeds { { class = "B" }, { class = "B", seeds = 4 }, seeds = 2, limits = { kdmax = 1.2 },
+      progress = false }
+    check(d[1].speed == sweep.safe_speed { class = "B", seeds = 2, limits = { kdmax = 1.2 }, progress = false }
+      and d[2].speed == sweep.safe_speed { class = "B", seeds = 4, limits = { kdmax = 1.2 }, progress = false }
+      and d[1].speed ~= d[2].speed, "defaults: %s, %s", tostring(d[1].speed), tostring(d[2].speed))
+    fails("sweep.safe_speeds: give one or more searches", sweep.safe_speeds, { progress = false })
+    fails("sweep.safe_speeds: search 2: option 'tol' must be > 0 km/h %(got 0%)", sweep.safe_speeds,
+      { { class = "C" }, { tol = 0 } })
+    fails("sweep.safe_speeds: search 1: option 'workers' is one of the call, not of a search", sweep.safe_speeds,
+      { { workers = 2 } })
+    fails("sweep.safe_speeds: unknown option 'sede' %(did you mean 'seeds'%?%)", sweep.safe_speeds, { { class = "C" }, sede = 1 })
+    fails("sweep.safe_speeds: search 1 must be a table", sweep.safe_speeds, { "C" })
+    fails("sweep.safe_speed: option 'range' must be the first and last speed of the list 'scan'", sweep.safe_speed,
+      { scan = { 20, 40 }, range = { 10, 40 } })
+    fails("sweep.safe_speed: option 'scan' as a list must hold two or more ascending speeds", sweep.safe_speed,
+      { scan = { 40, 20 } })
+    fails("sweep.safe_speed: option 'known'%[1%] must be a sweep row", sweep.safe_speed, { known = { 1 } })
   end)
 end)
 
@@ -175,7 +271,25 @@ test("sweep.crossing: where a column crosses a level", function()
   -- K: between the grid points 1.5 (1.45) and 2 (1.8): linear interpolation of the samples
   near(sweep.crossing(rows, "multiplier", "nu", 1.56, { family = "K" }), 1.5 + 0.5 * (1.56 - 1.45) / (1.8 - 1.45), 1e-12, 0, "K")
   check(sweep.crossing(rows, "multiplier", "nu", 5, { family = "K" }) == nil, "never crossed")
-  check(sweep.crossing(rows, "multiplier", "nu", 1.15, { family = "KT" }) == 0.5, "crossing on a sample")
+  -- a sample on the level after one below is the crossing itself; the first sample is no crossing
+  local x, dir = sweep.crossing(rows, "multiplier", "nu", 1 + 0.3 * 1.5, { family = "KT" })
+  check(x == 1.5 and dir == "up", "crossing on a sample: %s %s", tostring(x), tostring(dir))
+  check(sweep.crossing(rows, "multiplier", "nu", 1.15, { family = "KT" }) == nil, "the first sample is no crossing")
+  -- a curve that falls through the level and rises again: the first crossing of each kind
+  local hump = {}
+  for i, v in ipairs { 2, 1, 0.5, 1, 3 } do hump[i] = { s = i, v = v } end
+  local xd, dd = sweep.crossing(hump, "s", "v", 1.5)
+  check(xd == 1.5 and dd == "down", "either: %s %s", tostring(xd), tostring(dd))
+  check(sweep.crossing(hump, "s", "v", 1.5, nil, "down") == 1.5, "down")
+  local xu, du = sweep.crossing(hump, "s", "v", 1.5, nil, "up")
+  near(xu, 4.25, 1e-15, 0, "up: between (4, 1) and (5, 3)")
+  check(du == "up", "direction up")
+  check(sweep.crossing(hump, "s", "v", 5) == nil and sweep.crossing(hump, "s", "v", 0.1) == nil, "never crossed")
+  hump[2].v = 0 / 0
+  -- a NaN breaks the curve: the fall from 2 to 0.5 across it is not seen, the rise after it is
+  check(sweep.crossing(hump, "s", "v", 1.5) == 4.25, "a NaN breaks the curve (%s)", tostring(sweep.crossing(hump, "s", "v", 1.5)))
+  fails("sweep.crossing: argument 'direction' must be \"up\" or \"down\" %(got rising%)", sweep.crossing, hump, "s", "v", 1,
+    nil, "rising")
   fails("sweep.crossing: row 1 has no numeric 'speed'", sweep.crossing, rows, "speed", "nu", 1)
 end)
 
@@ -306,6 +420,49 @@ if have_model and have_batch then
     check(seen >= 1, "callback never called")
     -- the session goes on: a new batch works
     check(#simulate_batch({ jobs[1] }, { progress = false }) == 1, "batch after a stopped batch")
+  end)
+
+  test("sweep.safe_speeds on the model: the results of sweep.safe_speed, to the bit, in fewer batches", function()
+    local set = { { class = "D", seeds = 2 }, { class = "C", seeds = 2, limits = { dlc = 0.5 / 1.9, kdmax = 1.5 } },
+      { class = "C", seeds = 2, scan = { 30, 60, 90 } }, { class = { class = "D", Gd0 = 512e-6, label = "D lower" },
+        seeds = 1, scan = 30, range = { 30, 120 } } }
+    local t = truck.new()
+    local real_batch, batches, sizes = simulate_batch, 0, {}
+    local function counting(jobs, opts) batches = batches + 1; sizes[#sizes + 1] = #jobs; return real_batch(jobs, opts) end
+    local alone, steps = {}, 0
+    for i, so in ipairs(set) do
+      local o = { truck = t, road = ROAD, quiet = true }
+      for k, v in pairs(so) do o[k] = v end
+      batches = 0
+      simulate_batch = counting
+      local ok, v, info = pcall(sweep.safe_speed, o)
+      simulate_batch = real_batch
+      assert(ok, v)
+      alone[i] = { speed = v, info = info }
+      steps = math.max(steps, batches)
+    end
+    batches, sizes = 0, {}
+    simulate_batch = counting
+    local ok, infos = pcall(sweep.safe_speeds, { set[1], set[2], set[3], set[4], truck = t, road = ROAD, quiet = true })
+    simulate_batch = real_batch
+    assert(ok, infos)
+    for i, a in ipairs(alone) do
+      local b = infos[i]
+      check(b.speed == a.speed and b.limited_by == a.info.limited_by, "search %d: %s (%s), alone %s (%s)", i,
+        tostring(b.speed), tostring(b.limited_by), tostring(a.speed), tostring(a.info.limited_by))
+      check(#b.evaluated == #a.info.evaluated, "search %d: %d rows, alone %d", i, #b.evaluated, #a.info.evaluated)
+      for k, r in ipairs(a.info.evaluated) do
+        for _, m in ipairs { "dlc", "kdmin", "kdmax", "nu" } do
+          for ax = 1, 5 do
+            local c = m .. ax
+            check(b.evaluated[k][c] == r[c], "search %d, %g km/h: %s %.17g, alone %.17g", i, r.speed, c,
+              b.evaluated[k][c], r[c])
+          end
+        end
+      end
+    end
+    check(batches <= steps and batches >= 2, "%d batches; the longest search alone took %d", batches, steps)
+    check(sizes[1] >= 2 * 2 + 2 * 2 + 3 * 2 + 4, "the first batch holds every search's first speeds (%d jobs)", sizes[1])
   end)
 
   test("safe speed on the model: limits hold at v and fail at v + 1", function()
