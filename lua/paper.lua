@@ -1,14 +1,13 @@
 -- paper.lua — the paper reproduction behind scenarios/*.lua (require
--- "vrsh.paper"): the options of a scenario (output directory, quick form),
--- the runs behind each result of vrsh-model(7), THE PAPER'S RESULTS (all through simulate_batch or
--- sweep.run, record = false unless a history is drawn), tables in txt, CSV
--- and JSON, plots in PNG and SVG, and the paper's headline numbers.
-local report = require "vrsh.report"
-local plot = require "vrsh.plot"
-local sweep = require "vrsh.sweep"
+-- "vrsh.paper"): the paper's headline numbers, the runs of its full and
+-- quick form, the runs behind each result of vrsh-model(7), THE PAPER'S
+-- RESULTS (all through simulate_batch, sweep.run or sweep.safe_speeds, record
+-- = false unless a history is drawn), their tables and plots.  The
+-- command-line and output helpers are vrsh.scenario's, which paper.* offers
+-- under the old names too.
+local scenario = require "vrsh.scenario"
 
 local M = {}
-local fmt = string.format
 
 -- The paper's headline numbers (vrsh-model(7), THE PAPER'S RESULTS) ---------------------------------
 
@@ -28,154 +27,70 @@ M.Gd0 = { A = 16e-6, B = 64e-6, C = 256e-6, D = 1024e-6, E = 4096e-6 }
 M.assumed = { "b2", "b3", "Icy", "Icx", "Isy", "Isx", "I1x", "I2y", "I2x", "I3y", "I3x",
   "fd1", "fd2", "fd3", "Kbs1", "Kbs2", "Kbs3", "Kk", "Ck", "bk", "vmu" }
 
--- Options ----------------------------------------------------------------------
+-- a class at its geometric mean ("mean") or lower bound ("lower") as
+-- road.iso8608 options with a label ("C", "C lower")
+function M.class_spec(level, bound)
+  if bound == "lower" then
+    return { class = level, Gd0 = M.Gd0[level] / 2, label = level .. " lower" }
+  end
+  return { class = level, label = level }
+end
 
-local full = {
-  length = 500, seeds = 4,
-  speeds = { 10, 20, 30, 40, 50, 60, 70, 72, 80, 90, 100, 110, 120 },
-  classes = { "A", "B", "C", "D", "E" }, lower = { "C", "D", "E" },
-  fig5 = { class = "C", speed = 72, length = 500, seed = 1, t0 = 5, t1 = 10 },
-  fig8 = { classes = { "B", "C" }, speed = 72, mult = { 0.5, 0.75, 1, 1.25, 1.5, 1.75, 2, 2.25, 2.5 } },
-  rec = { classes = { "C", "D", "C lower", "D lower" }, speed = 72, length = 4000, seeds = 4,
-          windows = { 5, 10, 25, 50, 100, 250, 500, 1000, 2000, 4000 }, roads = { 250, 2000 } },
-}
-local quick = {
-  length = 150, seeds = 2, speeds = { 30, 72 },
-  classes = { "A", "B", "C", "D", "E" }, lower = { "C", "D", "E" },
-  fig5 = { class = "C", speed = 72, length = 120, seed = 1, t0 = 3, t1 = 5 },
-  fig8 = { classes = { "B" }, speed = 72, mult = { 0.5, 1, 2.5 } },
-  rec = { classes = { "C" }, speed = 72, length = 400, seeds = 1, windows = { 25, 100, 300 }, roads = { 100, 300 } },   -- multiples of the first
-}
+-- The runs of the reproduction and its command line ------------------------------
 
-local usage = [[
+M.spec = {
+  full = {
+    length = 500, seeds = 4,
+    speeds = { 10, 20, 30, 40, 50, 60, 70, 72, 80, 90, 100, 110, 120 },
+    classes = { "A", "B", "C", "D", "E" }, lower = { "C", "D", "E" },
+    fig5 = { class = "C", speed = 72, length = 500, seed = 1, t0 = 5, t1 = 10 },
+    fig8 = { classes = { "B", "C" }, speed = 72, mult = { 0.5, 0.75, 1, 1.25, 1.5, 1.75, 2, 2.25, 2.5 } },
+    rec = { classes = { "C", "D", "C lower", "D lower" }, speed = 72, length = 4000, seeds = 4,
+            windows = { 5, 10, 25, 50, 100, 250, 500, 1000, 2000, 4000 }, roads = { 250, 2000 } },
+  },
+  quick = {
+    length = 150, seeds = 2, speeds = { 30, 72 },
+    classes = { "A", "B", "C", "D", "E" }, lower = { "C", "D", "E" },
+    fig5 = { class = "C", speed = 72, length = 120, seed = 1, t0 = 3, t1 = 5 },
+    fig8 = { classes = { "B" }, speed = 72, mult = { 0.5, 1, 2.5 } },
+    rec = { classes = { "C" }, speed = 72, length = 400, seeds = 1, windows = { 25, 100, 300 }, roads = { 100, 300 } },   -- multiples of the first
+  },
+  dir = "results/paper",
+  numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } },
+  usage = [[
 usage: vrsh SCENARIO [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
   DIR        output directory (default results/paper)
   --quick    a short form (short roads, two speeds, few seeds) for tests
   --seeds=N  seeds averaged per point (default 4)
   --length=M road length of each run in m (default 500)
-  --workers=N worker threads (default: every core)]]
+  --workers=N worker threads (default: every core)]],
+}
 
-local function deepcopy(t)
-  if type(t) ~= "table" then return t end
-  local c = {}
-  for k, v in pairs(t) do c[k] = deepcopy(v) end
-  return c
-end
-
--- "--name=value": a number (an integer if asked) >= min, or a usage error
-function M.number_option(name, a, integer, min)
-  local key, text = a:match("^%-%-(%w+)=(.*)$")
-  local v = tonumber(text)
-  if v and integer then v = math.tointeger(v) end
-  if not v or v ~= v or v == math.huge or v < min then
-    error(fmt("%s: option --%s must be %s >= %g (got '%s')", name or "paper", key,
-      integer and "an integer" or "a number", min, text), 0)
-  end
-  return v
-end
-
--- M.options(arg) -> cfg; raises on an unknown option
+-- paper.options(argv [, name]) -> cfg of a paper scenario; raises on a bad
+-- command line (scenario.parse with paper.spec)
 function M.options(argv, name)
-  argv = argv or {}
-  local dir, isquick, seeds, length, workers
-  for i = 1, #argv do
-    local a = argv[i]
-    if a == "--quick" then isquick = true
-    elseif a:match("^%-%-seeds=") then seeds = M.number_option(name, a, true, 1)
-    elseif a:match("^%-%-length=") then length = M.number_option(name, a, false, 100)
-    elseif a:match("^%-%-workers=") then workers = M.number_option(name, a, true, 1)
-    elseif a == "-h" or a == "--help" then print(usage); os.exit(0)
-    elseif a:sub(1, 1) == "-" then error(fmt("%s: unknown option '%s'\n%s", name or "paper", a, usage), 0)
-    elseif dir == nil then dir = a
-    else error(fmt("%s: more than one output directory ('%s', '%s')", name or "paper", dir, a), 0) end
-  end
-  local cfg = deepcopy(isquick and quick or full)
-  cfg.seeds = seeds or cfg.seeds
-  cfg.length = length or cfg.length
-  cfg.quick = isquick or false
-  cfg.formats = isquick and { "png" } or { "png", "svg" }   -- the quick form draws PNG only (tests)
-  cfg.workers = workers
-  cfg.dir = dir or "results/paper"
-  M.mkdir(cfg.dir, name)
-  return cfg
+  return scenario.parse(name or "paper", argv, M.spec)
 end
 
--- M.cli(arg, name [, parse]) -> cfg: parse (default M.options) of a
+-- paper.cli(argv, name [, parse]) -> cfg: parse (default paper.options) of a
 -- scenario's command line; a usage error prints the message and the usage
 -- on stderr and exits with status 2
 function M.cli(argv, name, parse)
-  local ok, cfg = pcall(parse or M.options, argv, name)
-  if not ok then
-    io.stderr:write("vrsh: ", tostring(cfg), "\n")
-    os.exit(2)
-  end
-  return cfg
+  return scenario.cli(argv, name, parse or M.options)
 end
 
-function M.mkdir(dir, name)
-  local ok = os.execute("mkdir -p '" .. dir:gsub("'", "'\\''") .. "' 2>/dev/null")
-  if not ok then error(fmt("%s: cannot create the output directory '%s'", name or "paper", dir), 0) end
+-- the helpers every scenario shares, under the names they had here
+for _, k in ipairs { "number_option", "mkdir", "cores", "now", "save", "plot", "plotted", "curves" } do
+  M[k] = scenario[k]
 end
 
--- the number of online cores (what simulate_batch uses by default)
-function M.cores() return vrsh.cores() end
 
--- wall-clock seconds (os.clock is CPU time of all threads)
-function M.now() return vrsh.clock() end
+-- The runs, tables and figures --------------------------------------------------
 
--- Output -----------------------------------------------------------------------
-
--- M.save(cfg, name, rows, columns, title [, json [, csv_columns]]): print the
--- table and write DIR/name.txt, .csv, .json (json: what to write instead of
--- rows); returns the text
-function M.save(cfg, name, rows, columns, title, json, csv_columns)
-  local text = report.table(rows, columns, { title = title })
-  print(text); print()
-  local base = cfg.dir .. "/" .. name
-  report.write(base .. ".txt", text .. "\n")
-  report.csv(rows, base .. ".csv", csv_columns or columns)
-  report.json(json or rows, base .. ".json")
-  return text
-end
-
--- M.plot(cfg, name, opts): plot.curves to DIR/name.png and DIR/name.svg (PNG
--- only in the quick form); a
--- missing or failing gnuplot is reported and the scenario goes on
-M.plotted = {}
-function M.plot(cfg, name, o)
-  for _, ext in ipairs(cfg.formats) do
-    local po = {}
-    for k, v in pairs(o) do po[k] = v end
-    po.file = cfg.dir .. "/" .. name .. "." .. ext
-    po.size = po.size or { 900, 560 }
-    local ok, err = pcall(plot.curves, po)
-    if not ok then
-      io.stderr:write("paper: no plot ", name, ".", ext, ": ", tostring(err), "\n")
-      return false
-    end
-    M.plotted[#M.plotted + 1] = po.file
-  end
-  return true
-end
-
--- curves from rows: select(row) -> title or nil; y a column name or function(row)
-function M.curves(rows, x, y, select, yerr)
-  local by, order = {}, {}
-  for _, r in ipairs(rows) do
-    local t = select(r)
-    if t then
-      if not by[t] then by[t] = { x = {}, y = {}, yerr = yerr and {} or nil, title = t }; order[#order + 1] = t end
-      local c = by[t]
-      c.x[#c.x + 1] = r[x]
-      c.y[#c.y + 1] = type(y) == "function" and y(r) or r[y]
-      if yerr then c.yerr[#c.yerr + 1] = type(yerr) == "function" and yerr(r) or r[yerr] end
-    end
-  end
-  table.sort(order)
-  local out = {}
-  for _, t in ipairs(order) do out[#out + 1] = by[t] end
-  return out
-end
+local P, S = M, scenario
+local report = require "vrsh.report"
+local sweep = require "vrsh.sweep"
+local fmt = string.format
 
 local function append(list, more) for _, v in ipairs(more) do list[#list + 1] = v end return list end
 
@@ -228,8 +143,8 @@ function M.fig5(cfg)
         kdmax_peak = w.kdmax_peak }
     end
   end
-  M.save(cfg, "fig5", rows, nil, fmt("Fig. 5: wheel forces, ISO level %s (Gd0 %g m^3), %g km/h, %g m road, seed %d "
-    .. "(statistics after the %.2f s warm-up; dlc from the record)", f.class, M.Gd0[f.class], f.speed, f.length, f.seed,
+  S.save(cfg, "fig5", rows, nil, fmt("Fig. 5: wheel forces, ISO level %s (Gd0 %g m^3), %g km/h, %g m road, seed %d "
+    .. "(statistics after the %.2f s warm-up; dlc from the record)", f.class, P.Gd0[f.class], f.speed, f.length, f.seed,
     res.warmup))
   local letters = { "a", "b", "c", "d" }
   for a = 1, 4 do
@@ -240,11 +155,11 @@ function M.fig5(cfg)
       for _, h in ipairs(hist) do c.x[#c.x + 1] = h.t; c.y[#c.y + 1] = h["F" .. a .. s] end
       curves[#curves + 1] = c
     end
-    M.plot(cfg, "fig5_axle" .. a, { curves = curves, style = "lines", xrange = { f.t0, f.t1 }, yrange = { 0, nil },
+    S.plot(cfg, "fig5_axle" .. a, { curves = curves, style = "lines", xrange = { f.t0, f.t1 }, yrange = { 0, nil },
       title = fmt("Fig. 5(%s): wheel force on the road, axle %d, ISO level %s, %g km/h", letters[a], a, f.class, f.speed),
       xlabel = "time (s)", ylabel = "vertical wheel force F_T (kN)",
       hlines = { { y = Fs, title = fmt("static load %.1f kN", Fs) },
-                 { y = M.limits.kdmin * Fs, title = "kdmin = 0.5 level" } } })
+                 { y = P.limits.kdmin * Fs, title = "kdmin = 0.5 level" } } })
   end
   return { result = res, rows = rows, hist = hist }
 end
@@ -270,26 +185,19 @@ local function derive(row)
   row.kdfit23 = axle_min(row, "kdfit", { 2, 3 })
 end
 
-function M.class_spec(level, bound)
-  if bound == "lower" then
-    return { class = level, Gd0 = M.Gd0[level] / 2, label = level .. " lower" }
-  end
-  return { class = level, label = level }
-end
-
 -- the grid of speeds x levels (geometric means and lower bounds), one batch
 function M.kd_speed(cfg, levels, lower)
   levels, lower = levels or cfg.classes, lower or cfg.lower
   local classes, info = {}, {}
-  for _, c in ipairs(levels) do classes[#classes + 1] = M.class_spec(c, "mean"); info[c] = { c, "mean" } end
+  for _, c in ipairs(levels) do classes[#classes + 1] = P.class_spec(c, "mean"); info[c] = { c, "mean" } end
   for _, c in ipairs(lower) do
-    classes[#classes + 1] = M.class_spec(c, "lower"); info[c .. " lower"] = { c, "lower" }
+    classes[#classes + 1] = P.class_spec(c, "lower"); info[c .. " lower"] = { c, "lower" }
   end
   local rows = sweep.run { classes = classes, speeds = cfg.speeds, seeds = cfg.seeds, road = { length = cfg.length },
                            workers = cfg.workers }
   for _, r in ipairs(rows) do
     r.level, r.bound = info[r.class][1], info[r.class][2]
-    r.Gd0 = M.Gd0[r.level] * (r.bound == "lower" and 0.5 or 1)
+    r.Gd0 = P.Gd0[r.level] * (r.bound == "lower" and 0.5 or 1)
     derive(r)
   end
   rows.columns = { "class", "Gd0", "speed", "seeds", "dlc", "kdmin", "kdmin_sd", "kdmin_axle", "kdmin23", "kdfit",
@@ -305,7 +213,7 @@ local function paper_point(x, y, title) return { x = { x }, y = { y }, title = t
 
 function M.fig6_7(cfg, rows)
   local note = fmt("%g m records, mean of %d seed%s", cfg.length, cfg.seeds, cfg.seeds > 1 and "s" or "")
-  M.save(cfg, "kd_speed", rows, nil,
+  S.save(cfg, "kd_speed", rows, nil,
     fmt("Figs. 6-7: factors vs speed (worst axle; kdmin23 = worst of axles 2-3; kdfit = 1 - 1.9*dlc), %s", note))
   note = fmt("(%g m, %d seed%s)", cfg.length, cfg.seeds, cfg.seeds > 1 and "s" or "")   -- for plot titles
   local function mean_only(r) return r.bound == "mean" and ("level " .. r.level) or nil end
@@ -320,151 +228,81 @@ function M.fig6_7(cfg, rows)
     return t
   end
   local pk = {
-    paper_point(72, M.paper.kdmin_C72, "paper: C, 72 km/h"), paper_point(72, M.paper.kdmin_D72, "paper: D, 72 km/h") }
+    paper_point(72, P.paper.kdmin_C72, "paper: C, 72 km/h"), paper_point(72, P.paper.kdmin_D72, "paper: D, 72 km/h") }
   local pK = {
-    paper_point(72, M.paper.kdmax_C72, "paper: C, 72 km/h"), paper_point(72, M.paper.kdmax_D72, "paper: D, 72 km/h") }
+    paper_point(72, P.paper.kdmax_C72, "paper: C, 72 km/h"), paper_point(72, P.paper.kdmax_D72, "paper: D, 72 km/h") }
   local lim_kdmin = { { y = 0.5, title = "kdmin = 0.5 (maintenance)" }, { y = 0, title = "kdmin = 0 (repair)" } }
   local lim_kdmax = { { y = 1.5, title = "kdmax = 1.5 (durability)" } }
-  M.plot(cfg, "fig6_kdmin", opts { curves = append(M.curves(rows, "speed", "kdmin", mean_only, "kdmin_sd"), pk),
+  S.plot(cfg, "fig6_kdmin", opts { curves = append(S.curves(rows, "speed", "kdmin", mean_only, "kdmin_sd"), pk),
     title = "Fig. 6: kdmin = min F/F_S, worst axle, Gd0 = class mean " .. note,
     ylabel = "kdmin (-)", hlines = lim_kdmin, yrange = { -0.05, 1 } })
-  M.plot(cfg, "fig6_kdmin_bounds", opts { curves = append(M.curves(rows, "speed", "kdmin", cde, "kdmin_sd"), pk),
+  S.plot(cfg, "fig6_kdmin_bounds", opts { curves = append(S.curves(rows, "speed", "kdmin", cde, "kdmin_sd"), pk),
     title = "Fig. 6, levels C-E: kdmin, Gd0 = class mean and lower bound " .. note,
     ylabel = "kdmin (-)", hlines = lim_kdmin, yrange = { -0.05, 1 } })
-  M.plot(cfg, "fig6_kdmin_fit", opts { curves = append(M.curves(rows, "speed", "kdfit", cde), pk),
+  S.plot(cfg, "fig6_kdmin_fit", opts { curves = append(S.curves(rows, "speed", "kdfit", cde), pk),
     title = "Fig. 6 as the paper's values fit: 1 - 1.9 DLC, worst axle " .. note,
     ylabel = "max(0, 1 - 1.9 DLC) (-)", hlines = lim_kdmin, yrange = { -0.05, 1 } })
-  M.plot(cfg, "fig7_kdmax", opts { curves = append(M.curves(rows, "speed", "kdmax", mean_only, "kdmax_sd"), pK),
+  S.plot(cfg, "fig7_kdmax", opts { curves = append(S.curves(rows, "speed", "kdmax", mean_only, "kdmax_sd"), pK),
     title = "Fig. 7: kdmax = 1 + 1.64 DLC (Eq. 11), worst axle, Gd0 = class mean " .. note,
     ylabel = "kdmax (-)", hlines = lim_kdmax })
-  M.plot(cfg, "fig7_kdmax_bounds", opts { curves = append(M.curves(rows, "speed", "kdmax", cde, "kdmax_sd"), pK),
+  S.plot(cfg, "fig7_kdmax_bounds", opts { curves = append(S.curves(rows, "speed", "kdmax", cde, "kdmax_sd"), pK),
     title = "Fig. 7, levels C-E: kdmax (Eq. 11), Gd0 = class mean and lower bound " .. note,
     ylabel = "kdmax (-)", hlines = lim_kdmax })
-  M.plot(cfg, "fig7_kdmax_peak", opts { curves = M.curves(rows, "speed", "kdmax_peak", mean_only, "kdmax_peak_sd"),
+  S.plot(cfg, "fig7_kdmax_peak", opts { curves = S.curves(rows, "speed", "kdmax_peak", mean_only, "kdmax_peak_sd"),
     title = "Fig. 7, peak form: max F/F_S (Eq. 10), worst axle, Gd0 = class mean " .. note,
     ylabel = "kdmax peak (-)", hlines = lim_kdmax })
 end
 
 -- Safe speeds ------------------------------------------------------------------
 
--- the two readings of the kdmin limit: field .. a is the per-axle kdmin used
--- (M.violation gives nil or the first limit a row breaks)
+-- the two readings of the kdmin limit, as safe-speed searches: kdmin as the
+-- minimum of the record (limits), or as 1 - 1.9*DLC (the paper's values fit
+-- it; accept, so that the limit is the paper's formula exactly)
+local function fit_holds(row)
+  for a = 1, row.axles do
+    local k = math.max(0, 1 - 1.9 * row["dlc" .. a])
+    if k < P.limits.kdmin then return false, fmt("1-1.9DLC %.3f < 0.5 on axle %d", k, a) end
+  end
+  return true
+end
 M.criteria = {
   { name = "kdmin", text = "kdmin = min F/F_S >= 0.5 and kdmax <= 1.5 (vrsh-model(7), ASSESSMENT FACTORS)",
-    field = "kdmin" },
+    search = { limits = { kdmin = P.limits.kdmin, kdmax = P.limits.kdmax } } },
   { name = "fit", text = "1 - 1.9*DLC >= 0.5 and kdmax <= 1.5 (the paper's kdmin, vrsh-model(7), THE PAPER'S RESULTS)",
-    field = "kdfit" },
+    search = { limits = { kdmax = P.limits.kdmax }, accept = fit_holds } },
 }
-function M.violation(row, crit)
-  for a = 1, 5 do
-    local k = row[crit.field .. a]
-    if k < M.limits.kdmin then return fmt("%s %.3f < 0.5 on axle %d", crit.name == "fit" and "1-1.9DLC" or "kdmin", k, a) end
-  end
-  for a = 1, 5 do
-    local k = row["kdmax" .. a]
-    if k > M.limits.kdmax then return fmt("kdmax %.3f > 1.5 on axle %d", k, a) end
-  end
-end
-
--- seed means of the per-axle factors of results (what sweep rows hold)
-local function mean_row(results)
-  local row = {}
-  for _, m in ipairs { "dlc", "kdmin", "kdmax" } do
-    for a = 1, 5 do
-      local s = 0
-      for _, r in ipairs(results) do s = s + r.axles[a][m] end
-      row[m .. a] = s / #results
-    end
-  end
-  derive(row)
-  return row
-end
 
 -- M.safe_speeds(cfg, rows, levels): for every level x bound x criterion, the
--- highest grid speed of `rows` at which the criterion holds, then bisection to
--- 1 km/h towards the next grid speed (as sweep.safe_speed with 'scan'); the
--- searches step together, each step one batch
+-- highest speed below which the criterion holds at every speed of the grid
+-- cfg.speeds, then bisection to 1 km/h (sweep.safe_speeds: the searches step
+-- together, one batch per step; the grid's runs are those of rows)
 function M.safe_speeds(cfg, rows, levels)
-  local t = truck.new()
-  local searches = {}
-  local speeds = cfg.speeds
+  local searches = { scan = cfg.speeds, seeds = cfg.seeds, road = { length = cfg.length }, known = rows,
+                     workers = cfg.workers }
+  local meta = {}
   for _, level in ipairs(levels) do
     for _, bound in ipairs { "mean", "lower" } do
-      local spec = M.class_spec(level, bound)
-      if M.row_at(rows, spec.label, speeds[1]) then
-        for _, crit in ipairs(M.criteria) do
-          local s = { level = level, bound = bound, spec = spec, crit = crit, cache = {} }
-          local best
-          for i, v in ipairs(speeds) do
-            local r = M.row_at(rows, spec.label, v)
-            s.cache[v] = M.violation(r, crit) or false
-            if not s.cache[v] then best = i end
-          end
-          if best == nil then s.speed, s.why = nil, s.cache[speeds[1]]
-          elseif best == #speeds then s.speed, s.why = speeds[#speeds], "holds up to the top of the range"
-          else s.lo, s.hi = speeds[best], speeds[best + 1]; s.why = s.cache[s.hi] end
-          searches[#searches + 1] = s
-        end
+      for _, crit in ipairs(M.criteria) do
+        local s = { class = P.class_spec(level, bound) }
+        for k, v in pairs(crit.search) do s[k] = v end
+        searches[#searches + 1] = s
+        meta[#searches] = { level = level, bound = bound, crit = crit }
       end
     end
   end
-  local roads = {}
-  local function roads_of(spec)
-    if not roads[spec.label] then
-      local list = {}
-      for seed = 1, cfg.seeds do
-        list[seed] = road.iso8608 { class = spec.class, Gd0 = spec.Gd0, length = cfg.length, seed = seed }
-      end
-      roads[spec.label] = list
-    end
-    return roads[spec.label]
-  end
-  local step = 0
-  while true do
-    local evals, jobs, want = {}, {}, {}
-    for _, s in ipairs(searches) do
-      if s.lo and s.hi - s.lo > 1 then
-        local mid = math.floor(s.lo + (s.hi - s.lo) / 2)
-        if mid <= s.lo then mid = s.lo + 1 end
-        s.mid = mid
-        local key = s.spec.label .. "@" .. mid
-        if not want[key] then
-          want[key] = { spec = s.spec, speed = mid, first = #jobs + 1 }
-          for _, rd in ipairs(roads_of(s.spec)) do
-            jobs[#jobs + 1] = { truck = t, road = rd, speed = mid, record = false }
-          end
-          want[key].last = #jobs
-          evals[#evals + 1] = want[key]
-        end
-      else
-        s.mid = nil
-      end
-    end
-    if #jobs == 0 then break end
-    step = step + 1
-    local res = simulate_batch(jobs, { workers = cfg.workers, label = "safe speed " .. step })
-    for _, e in ipairs(evals) do
-      local sub = {}
-      for k = e.first, e.last do sub[#sub + 1] = res[k] end
-      e.row = mean_row(sub)
-    end
-    for _, s in ipairs(searches) do
-      if s.mid then
-        local why = M.violation(want[s.spec.label .. "@" .. s.mid].row, s.crit)
-        s.cache[s.mid] = why or false
-        if why then s.hi, s.why = s.mid, why else s.lo = s.mid end
-      end
-    end
-  end
+  local infos = sweep.safe_speeds(searches)
   local out = { columns = { "class", "Gd0", "criterion", "safe_speed", "paper", "limited_by" } }
-  for _, s in ipairs(searches) do
-    if s.lo then s.speed = s.lo; s.why = fmt("%s at %d km/h", s.why, s.hi) end
-    out[#out + 1] = { class = s.spec.label, level = s.level, bound = s.bound, Gd0 = M.Gd0[s.level] *
-      (s.bound == "lower" and 0.5 or 1), criterion = s.crit.name, safe_speed = s.speed,
-      safe_text = s.speed and fmt("%d", s.speed) or fmt("< %d", speeds[1]),
-      paper = M.paper.safe[s.level], limited_by = s.why or "" }
+  for i, info in ipairs(infos) do
+    local m = meta[i]
+    local why = info.limited_by or ""
+    if info.speed and not info.fails_at then why = "holds up to the top of the range"
+    elseif info.speed then why = fmt("%s at %g km/h", why, info.fails_at) end
+    if info.holds_again then why = fmt("%s; holds again at %g km/h", why, info.holds_again) end
+    out[#out + 1] = { class = info.class, level = m.level, bound = m.bound,
+      Gd0 = P.Gd0[m.level] * (m.bound == "lower" and 0.5 or 1), criterion = m.crit.name, safe_speed = info.speed,
+      safe_text = info.speed and fmt("%d", info.speed) or fmt("< %d", cfg.speeds[1]),
+      paper = P.paper.safe[m.level], limited_by = why, holds_again = info.holds_again }
   end
-  out.steps = step
   return out
 end
 
@@ -473,24 +311,13 @@ function M.save_safe(cfg, safe)
     { "paper", title = "paper (km/h)" }, "limited_by" }
   local lines = {}
   for _, c in ipairs(M.criteria) do lines[#lines + 1] = fmt("  %-5s %s", c.name, c.text) end
-  return M.save(cfg, "safe_speed", safe, cols,
+  return S.save(cfg, "safe_speed", safe, cols,
     fmt("Safe speeds, %g m records, mean of %d seeds, 1 km/h resolution; criteria:\n%s", cfg.length, cfg.seeds,
       table.concat(lines, "\n")), nil,
-    { "class", "level", "bound", "Gd0", "criterion", "safe_speed", "safe_text", "paper", "limited_by" })
+    { "class", "level", "bound", "Gd0", "criterion", "safe_speed", "safe_text", "paper", "limited_by", "holds_again" })
 end
 
 -- Fig. 8: nu vs stiffness multipliers ------------------------------------------
-
--- where a curve (x ascending) first rises through level, linearly interpolated
-function M.crossing(xs, ys, level)
-  for i = 2, #xs do
-    if ys[i - 1] <= level and ys[i] > level then
-      return xs[i - 1] + (level - ys[i - 1]) * (xs[i] - xs[i - 1]) / (ys[i] - ys[i - 1])
-    end
-  end
-  if ys[1] and ys[1] > level then return xs[1] end
-  return nil
-end
 
 function M.fig8(cfg)
   local f = cfg.fig8
@@ -501,30 +328,33 @@ function M.fig8(cfg)
   local cross = { columns = { "family", "class", "crossing", "paper", "nu_max", "at" } }
   for _, fam in ipairs { "KT", "K" } do
     for _, c in ipairs(f.classes) do
-      local xs, ys, best, at = {}, {}, -math.huge, nil
+      local best, at, first = -math.huge, nil, nil
       for _, r in ipairs(rows) do
         if r.family == fam and r.class == c then
-          xs[#xs + 1], ys[#ys + 1] = r.multiplier, r.nu
           if r.nu > best then best, at = r.nu, r.multiplier end
+          if r.multiplier == f.mult[1] then first = r.nu end
         end
       end
-      local x = M.crossing(xs, ys, M.limits.nu)
-      cross[#cross + 1] = { family = fam, class = c, crossing = x, crossing_text = x and fmt("%.2f", x) or "none",
-        paper = c == "B" and (fam == "KT" and M.paper.nu_KT or M.paper.nu_K) or nil, nu_max = best, at = at }
+      -- the multiplier above which nu > 1.56: where nu first rises through it;
+      -- above it from the first multiplier on: below the range
+      local x = sweep.crossing(rows, "multiplier", "nu", P.limits.nu, { family = fam, class = c }, "up")
+      local text = x and fmt("%.2f", x) or (first >= P.limits.nu and fmt("< %g", f.mult[1])) or "none"
+      cross[#cross + 1] = { family = fam, class = c, crossing = x, crossing_text = text,
+        paper = c == "B" and (fam == "KT" and P.paper.nu_KT or P.paper.nu_K) or nil, nu_max = best, at = at }
     end
   end
   local note = fmt("%g km/h, %g m records, mean of %d seeds", f.speed, cfg.length, cfg.seeds)
-  M.save(cfg, "fig8", rows, nil, "Fig. 8: load-stress factor nu (worst axle; nu23 = worst of axles 2-3) vs multiplier, "
+  S.save(cfg, "fig8", rows, nil, "Fig. 8: load-stress factor nu (worst axle; nu23 = worst of axles 2-3) vs multiplier, "
     .. note)
-  M.save(cfg, "fig8_crossing", cross, { "family", "class", { "crossing_text", title = "nu > 1.56 above" },
+  S.save(cfg, "fig8_crossing", cross, { "family", "class", { "crossing_text", title = "nu > 1.56 above" },
     "paper", "nu_max", { "at", title = "at multiplier" } },
-    "Fig. 8: the multiplier above which nu > 1.56 (linear interpolation; none: not crossed in the range)")
+    "Fig. 8: the multiplier above which nu > 1.56 (where nu first rises through 1.56, linear interpolation; none: not crossed in the range)")
   for _, fam in ipairs { "KT", "K" } do
-    local curves = M.curves(rows, "multiplier", "nu", function(r)
+    local curves = S.curves(rows, "multiplier", "nu", function(r)
       return r.family == fam and ("level " .. r.class .. ", worst axle") or nil end, "nu_sd")
-    curves[#curves + 1] = paper_point(fam == "KT" and M.paper.nu_KT or M.paper.nu_K, M.limits.nu,
+    curves[#curves + 1] = paper_point(fam == "KT" and P.paper.nu_KT or P.paper.nu_K, P.limits.nu,
       "paper: crossing on level B")
-    M.plot(cfg, "fig8_" .. fam, { curves = curves, hlines = { { y = M.limits.nu, title = "nu = 1.56 (road-friendly)" } },
+    S.plot(cfg, "fig8_" .. fam, { curves = curves, hlines = { { y = P.limits.nu, title = "nu = 1.56 (road-friendly)" } },
       title = fmt("Fig. 8: nu vs %s multiplier (%s), %g km/h (%g m, %d seeds)", fam,
         fam == "KT" and "tyre stiffness KT1..KT5" or "suspension stiffness K1..K3", f.speed, cfg.length, cfg.seeds),
       xlabel = fmt("%s multiplier (x paper value)", fam), ylabel = "nu = 1 + 6 DLC^2 + 3 DLC^4 (-)" })
@@ -552,7 +382,7 @@ function M.kdmin_length(cfg)
   local jobs = {}
   for _, c in ipairs(f.classes) do
     acc[c], dlc[c], full[c], wmin[c] = {}, 0, 0, 0
-    for seed = 1, f.seeds do jobs[#jobs + 1] = { level = c, seed = seed, spec = M.class_spec(c:sub(1, 1),
+    for seed = 1, f.seeds do jobs[#jobs + 1] = { level = c, seed = seed, spec = P.class_spec(c:sub(1, 1),
       c:find("lower") and "lower" or "mean") } end
   end
   local per = cfg.workers or 2
@@ -619,7 +449,7 @@ function M.kdmin_length(cfg)
   local sep, sjobs = {}, {}
   local warm_m = v * warm
   for _, c in ipairs(f.classes) do
-    local spec = M.class_spec(c:sub(1, 1), c:find("lower") and "lower" or "mean")
+    local spec = P.class_spec(c:sub(1, 1), c:find("lower") and "lower" or "mean")
     for _, Lw in ipairs(f.windows) do
       if Lw >= f.roads[1] and Lw <= f.roads[2] then
         for seed = 1, f.seeds do
@@ -643,12 +473,12 @@ function M.kdmin_length(cfg)
       local e = acc[c][Lw]
       if e then
         rows[#rows + 1] = { class = c, length_m = Lw, seconds = Lw / v, windows = e.n, kdmin23 = e.sum / e.n,
-          fit = fit, paper = M.paper["kdmin_" .. c:sub(1, 1) .. "72"],
+          fit = fit, paper = P.paper["kdmin_" .. c:sub(1, 1) .. "72"],
           record_kdmin = full[c] / f.seeds, record_min = wmin[c] / f.seeds, kdmin_road = road_min[c .. "@" .. Lw] }
       end
     end
   end
-  M.save(cfg, "kdmin_length", rows, nil, fmt("kdmin (worst of axles 2-3, mean over windows of the record and %d seeds) "
+  S.save(cfg, "kdmin_length", rows, nil, fmt("kdmin (worst of axles 2-3, mean over windows of the record and %d seeds) "
     .. "vs record length, %g km/h;\nkdmin_road = the same from separate runs on roads of length_m + %.1f m (the warm-up); "
     .. "fit = 1 - 1.9*DLC of the whole record", f.seeds, f.speed, warm_m))
   -- one picture of all levels, then one per level with its checks beside it
@@ -656,26 +486,26 @@ function M.kdmin_length(cfg)
     xlabel = fmt("record length (m of road; 20 m = 1 s at %g km/h)", f.speed), ylabel = "kdmin = min F/F_S (-)" }
   local function with(t) for k, val in pairs(base) do if t[k] == nil then t[k] = val end end return t end
   local function paper_line(level)
-    local p = M.paper["kdmin_" .. level .. "72"]
+    local p = P.paper["kdmin_" .. level .. "72"]
     return { x = { f.windows[1], f.windows[#f.windows] }, y = { p, p }, title = fmt("paper, level %s: %.2f", level, p),
       style = "lines" }
   end
-  local curves = M.curves(rows, "length_m", "kdmin23", function(r) return "level " .. r.class end)
+  local curves = S.curves(rows, "length_m", "kdmin23", function(r) return "level " .. r.class end)
   for _, level in ipairs { "C", "D" } do curves[#curves + 1] = paper_line(level) end
-  M.plot(cfg, "kdmin_length", with { curves = curves,
+  S.plot(cfg, "kdmin_length", with { curves = curves,
     title = fmt("kdmin falls as the record grows: %g km/h, worst of axles 2-3, %d seeds", f.speed, f.seeds) })
   for _, c in ipairs(f.classes) do
     local function mine(r) return r.class == c end
-    local cs = M.curves(rows, "length_m", "kdmin23", function(r) return mine(r) and "windows of one long record" end)
-    local sepc = M.curves(rows, "length_m", "kdmin_road", function(r)
+    local cs = S.curves(rows, "length_m", "kdmin23", function(r) return mine(r) and "windows of one long record" end)
+    local sepc = S.curves(rows, "length_m", "kdmin_road", function(r)
       return mine(r) and r.kdmin_road and "separate roads of that record length" or nil end)
     for _, x in ipairs(sepc) do x.style = "points"; cs[#cs + 1] = x end
-    local fitc = M.curves(rows, "length_m", "fit", function(r) return mine(r) and "1 - 1.9 DLC of the record" end)
+    local fitc = S.curves(rows, "length_m", "fit", function(r) return mine(r) and "1 - 1.9 DLC of the record" end)
     for _, x in ipairs(fitc) do x.style = "lines"; cs[#cs + 1] = x end
     cs[#cs + 1] = paper_line(c:sub(1, 1))
-    M.plot(cfg, "kdmin_length_" .. c:gsub(" ", "_"), with { curves = cs,
+    S.plot(cfg, "kdmin_length_" .. c:gsub(" ", "_"), with { curves = cs,
       title = fmt("kdmin vs record length, level %s (Gd0 %g m^3), %g km/h, axles 2-3, %d seeds", c,
-        M.Gd0[c:sub(1, 1)] * (c:find("lower") and 0.5 or 1), f.speed, f.seeds) })
+        P.Gd0[c:sub(1, 1)] * (c:find("lower") and 0.5 or 1), f.speed, f.seeds) })
   end
   return rows
 end
@@ -705,12 +535,12 @@ function M.compare(cfg, o)
     local g = o.grid
     local function at(label, m) local r = M.row_at(g, label, 72); return r and r[m] end
     local rec = fmt("%g m", cfg.length)
-    add("kdmin C 72 km/h, ax 2-3 (min of " .. rec .. ")", M.paper.kdmin_C72, at("C", "kdmin23"), at("C lower", "kdmin23"))
-    add("kdmin C 72 km/h, ax 2-3 (1-1.9 DLC)", M.paper.kdmin_C72, at("C", "kdfit23"), at("C lower", "kdfit23"))
-    add("kdmin D 72 km/h, ax 2-3 (min of " .. rec .. ")", M.paper.kdmin_D72, at("D", "kdmin23"), at("D lower", "kdmin23"))
-    add("kdmin D 72 km/h, ax 2-3 (1-1.9 DLC)", M.paper.kdmin_D72, at("D", "kdfit23"), at("D lower", "kdfit23"))
-    add("kdmax C 72 km/h (Eq. 11, worst axle)", M.paper.kdmax_C72, at("C", "kdmax"), at("C lower", "kdmax"))
-    add("kdmax D 72 km/h (Eq. 11, worst axle)", M.paper.kdmax_D72, at("D", "kdmax"), at("D lower", "kdmax"))
+    add("kdmin C 72 km/h, ax 2-3 (min of " .. rec .. ")", P.paper.kdmin_C72, at("C", "kdmin23"), at("C lower", "kdmin23"))
+    add("kdmin C 72 km/h, ax 2-3 (1-1.9 DLC)", P.paper.kdmin_C72, at("C", "kdfit23"), at("C lower", "kdfit23"))
+    add("kdmin D 72 km/h, ax 2-3 (min of " .. rec .. ")", P.paper.kdmin_D72, at("D", "kdmin23"), at("D lower", "kdmin23"))
+    add("kdmin D 72 km/h, ax 2-3 (1-1.9 DLC)", P.paper.kdmin_D72, at("D", "kdfit23"), at("D lower", "kdfit23"))
+    add("kdmax C 72 km/h (Eq. 11, worst axle)", P.paper.kdmax_C72, at("C", "kdmax"), at("C lower", "kdmax"))
+    add("kdmax D 72 km/h (Eq. 11, worst axle)", P.paper.kdmax_D72, at("D", "kdmax"), at("D lower", "kdmax"))
   end
   if o.safe then
     for _, level in ipairs { "C", "D", "E" } do
@@ -723,7 +553,7 @@ function M.compare(cfg, o)
         end
         if vm ~= nil or vl ~= nil then
           add(fmt("safe speed %s, km/h (%s)", level, crit.name == "fit" and "1-1.9 DLC" or "kdmin of " .. cfg.length
-            .. " m"), M.paper.safe[level], vm, vl, "%d")
+            .. " m"), P.paper.safe[level], vm, vl, "%d")
         end
       end
     end
@@ -733,7 +563,7 @@ function M.compare(cfg, o)
       for _, c in ipairs(o.cross) do
         if c.family == fam and (c.class == "B" or c.class == "C") then
           add(fmt("nu > 1.56 above %s x (level %s%s)", fam, c.class, c.class == "B" and ", 72 km/h" or "; paper: B"),
-            fam == "KT" and M.paper.nu_KT or M.paper.nu_K, c.crossing, nil, "%.2f")
+            fam == "KT" and P.paper.nu_KT or P.paper.nu_K, c.crossing, nil, "%.2f")
         end
       end
     end
@@ -763,7 +593,7 @@ end
 function M.assumed_text()
   local p = truck.new():params()
   local lines, line = { "Assumed parameters (vrsh-model(7), THE PAPER'S TRUCK: the paper does not print them; SI units):" }, " "
-  for _, n in ipairs(M.assumed) do
+  for _, n in ipairs(P.assumed) do
     local s = fmt("%s = %g", n, p[n])
     if #line + #s + 2 > 78 then lines[#lines + 1] = line .. ","; line = " " end
     line = line .. (line == " " and " " or ", ") .. s

@@ -8,8 +8,7 @@
 -- usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--workers=N]
 -- writes DIR/fleet.txt/.csv/.json, fleet_W_<case>.png/.svg,
 -- fleet_repeatability_<case>.png and fleet_<case>_bins.csv; DIR defaults to results/fleet
-local paper = require "vrsh.paper"
-local report = require "vrsh.report"
+local scenario = require "vrsh.scenario"
 local plot = require "vrsh.plot"
 local fmt = string.format
 
@@ -23,10 +22,10 @@ usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--wor
   --length=M  road length in m (default 1000)
   --workers=N worker threads (default: every core)]]
 
-local cfg = require("vrsh.scenario").options("fleet", arg, {
+local cfg = scenario.options("fleet", arg, {
   full = full, quick = quick, usage = usage,
   numbers = { passes = { integer = true, min = 2 }, length = { integer = false, min = 100 } } })
-local wall0 = paper.now()
+local wall0 = scenario.now()
 
 local r = road.iso8608 { class = "C", length = cfg.length, seed = 1 }
 local d = truck.new():describe()
@@ -47,14 +46,14 @@ local rows = {}
 for _, c in ipairs(cases) do
   local o = { road = r, passes = cfg.passes, seed = 1, workers = cfg.workers, label = "fleet " .. c.name }
   for k, v in pairs(c.opts) do o[k] = v end
-  local t0 = paper.now()
+  local t0 = scenario.now()
   local f = fleet.run(o)
   c.result = f
   local rep = f.repeatability
   rows[#rows + 1] = { case = c.label, passes = f.npasses, nu = f.nu,
     p95_mean = 0.5 * (f.left.concentration + f.right.concentration),
     max_mean = 0.5 * (f.left.weighted_max / f.left.nu + f.right.weighted_max / f.right.nu),
-    repeatability = rep.mean, pairs = rep.pairs, seconds = paper.now() - t0 }
+    repeatability = rep.mean, pairs = rep.pairs, seconds = scenario.now() - t0 }
   f:csv(cfg.dir .. "/fleet_" .. c.name .. "_bins.csv")
   for _, ext in ipairs(cfg.formats) do
     plot.fleet { f, file = fmt("%s/fleet_W_%s.%s", cfg.dir, c.name, ext), size = { 1000, 500 },
@@ -64,11 +63,11 @@ for _, c in ipairs(cases) do
     title = fmt("repeatability: %s", c.label) }
 end
 rows.columns = { "case", "passes", "nu", "p95_mean", "max_mean", "repeatability", "pairs", "seconds" }
-paper.save(cfg, "fleet", rows, rows.columns, fmt("Where the damage lands: %d passes over %g m of ISO level C; nu = mean "
+scenario.save(cfg, "fleet", rows, rows.columns, fmt("Where the damage lands: %d passes over %g m of ISO level C; nu = mean "
   .. "of W; p95_mean and max_mean = the 95th percentile and maximum of W over its mean (both tracks); repeatability = "
   .. "mean correlation of the first passes' forces along the road", cfg.passes, cfg.length))
 local p, m, a = rows[1], rows[2], rows[3]
 print(fmt("Conclusion: the paper's truck concentrates its damage: the worst 5 %% of the road takes %.2fx the mean "
   .. "fourth-power load (repeatability %.2f); a mixed fleet spreads it (%.2fx, repeatability %.2f); without friction "
   .. "the paper's truck gives nu %.3f against %.3f.", p.p95_mean, p.repeatability, m.p95_mean, m.repeatability, a.nu, p.nu))
-print(fmt("(%.1f s; results in %s/)", paper.now() - wall0, cfg.dir))
+print(fmt("(%.1f s; results in %s/)", scenario.now() - wall0, cfg.dir))

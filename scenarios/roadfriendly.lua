@@ -9,7 +9,7 @@
 -- writes DIR/roadfriendly_certificates.txt, roadfriendly.txt/.csv/.json,
 -- roadfriendly_dlc.png/.svg and roadfriendly_transient.png; DIR defaults to
 -- results/roadfriendly
-local paper = require "vrsh.paper"
+local scenario = require "vrsh.scenario"
 local report = require "vrsh.report"
 local plot = require "vrsh.plot"
 local fmt = string.format
@@ -24,10 +24,10 @@ usage: vrsh scenarios/roadfriendly.lua [DIR] [--quick] [--seeds=N] [--length=M] 
   --length=M  road length of each run in m (default 500)
   --workers=N worker threads (default: every core)]]
 
-local cfg = require("vrsh.scenario").options("roadfriendly", arg, {
+local cfg = scenario.options("roadfriendly", arg, {
   full = full, quick = quick, usage = usage,
   numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
-local wall0 = paper.now()
+local wall0 = scenario.now()
 
 -- the air-suspended variant of the paper's truck: no friction; the links of
 -- groups 2 and 3 scaled (stiffness for a 1.5 Hz bounce of the drive group,
@@ -80,7 +80,7 @@ for a = 1, 5 do cols[#cols + 1] = "dlc" .. a end
 for _, c in ipairs { "kdmax", "nu" } do cols[#cols + 1] = c end
 for a = 1, 5 do cols[#cols + 1] = "nu" .. a end
 rows.columns = cols
-paper.save(cfg, "roadfriendly", rows, cols, fmt("The paper's truck (leaf) and its air variant (%s Hz, D %.3f on the drive group): "
+scenario.save(cfg, "roadfriendly", rows, cols, fmt("The paper's truck (leaf) and its air variant (%s Hz, D %.3f on the drive group): "
   .. "DLC and nu per axle, worst kdmax, %d seeds x %g m", fmt("%.2f", airc.frequency), airc.damping, cfg.seeds, cfg.length))
 
 local curves = {}
@@ -93,10 +93,10 @@ for _, lab in ipairs { "leaf (paper)", "air variant" } do
     curves[#curves + 1] = cur
   end
 end
-paper.plot(cfg, "roadfriendly_dlc", { curves = curves, xlabel = "speed (km/h)", ylabel = "DLC, drive axles 2-3 (mean)",
+scenario.plot(cfg, "roadfriendly_dlc", { curves = curves, xlabel = "speed (km/h)", ylabel = "DLC, drive axles 2-3 (mean)",
   title = "Does passing the road-friendly test lower the drive-axle loads?" })
 local okp = pcall(plot.roadfriendly, airc, { file = cfg.dir .. "/roadfriendly_transient.png", size = { 900, 560 } })
-if okp then paper.plotted[#paper.plotted + 1] = cfg.dir .. "/roadfriendly_transient.png" end
+if okp then scenario.plotted[#scenario.plotted + 1] = cfg.dir .. "/roadfriendly_transient.png" end
 
 -- the conclusion, in numbers: the change of the drive axles' DLC and nu
 local sum = { dlc = 0, nu = 0, n = 0, worst = -math.huge, best = math.huge }
@@ -121,4 +121,4 @@ print(fmt("Conclusion: the paper's leaf-sprung truck %s the test on its drive gr
   airc.passes and "passes" or "fails", airc.frequency or 0, airc.damping or 0, airc.damping_no_dampers or 0,
   table.concat(cfg.classes, ", "), cfg.speeds[1], cfg.speeds[#cfg.speeds],
   100 * sum.dlc / sum.n, 100 * sum.best, 100 * sum.worst, 100 * sum.nu / sum.n))
-print(fmt("(%.1f s; results in %s/)", paper.now() - wall0, cfg.dir))
+print(fmt("(%.1f s; results in %s/)", scenario.now() - wall0, cfg.dir))

@@ -9,9 +9,7 @@
 -- usage: vrsh scenarios/spectral.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
 -- writes DIR/spectral.txt/.csv/.json, spectral_ratio_<vehicle>.png/.svg and
 -- spectral_dlc_<vehicle>.png/.svg; DIR defaults to results/spectral
-local paper = require "vrsh.paper"
-local report = require "vrsh.report"
-local plot = require "vrsh.plot"
+local scenario = require "vrsh.scenario"
 local fmt = string.format
 
 local full = { length = 500, seeds = 4, classes = { "A", "B", "C", "D", "E" },
@@ -25,14 +23,14 @@ usage: vrsh scenarios/spectral.lua [DIR] [--quick] [--seeds=N] [--length=M] [--w
   --length=M  road length of each run in m (default 500)
   --workers=N worker threads (default: every core)]]
 
-local cfg = require("vrsh.scenario").options("spectral", arg, {
+local cfg = scenario.options("spectral", arg, {
   full = full, quick = quick, usage = usage,
   numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
 
 local vehicles = { { name = "quynh2011", truck = truck.new() }, { name = "tractor6", truck = truck.new("tractor6") } }
 
 -- the time domain: every vehicle, class, speed and seed in one batch
-local wall0 = paper.now()
+local wall0 = scenario.now()
 local roads = {}
 for _, c in ipairs(cfg.classes) do
   roads[c] = {}
@@ -50,7 +48,7 @@ for vi, veh in ipairs(vehicles) do
   end
 end
 local results = simulate_batch(jobs, { workers = cfg.workers })
-local t_time = paper.now() - wall0
+local t_time = scenario.now() - wall0
 
 -- the worst axle's time-domain DLC (root mean square over the seeds) and lift-off
 local time, lift = {}, {}
@@ -66,7 +64,7 @@ for j, res in ipairs(results) do
 end
 
 -- the spectral map: one call per vehicle, class and friction model (all speeds)
-local wall1 = paper.now()
+local wall1 = scenario.now()
 local spec = {}
 for vi, veh in ipairs(vehicles) do
   for _, c in ipairs(cfg.classes) do
@@ -77,7 +75,7 @@ for vi, veh in ipairs(vehicles) do
     end
   end
 end
-local t_spec = paper.now() - wall1
+local t_spec = scenario.now() - wall1
 
 local rows = {}
 for vi, veh in ipairs(vehicles) do
@@ -99,7 +97,7 @@ rows.columns = { "vehicle", "class", "speed", "axle", "dlc_time", "dlc_spectral"
 
 local note = fmt("spectral DLC (friction off / viscous) against %d seeds x %g m of rk4 time history, the worst axle "
   .. "of the time domain; ratio = spectral / time", cfg.seeds, cfg.length)
-paper.save(cfg, "spectral", rows, nil, note)
+scenario.save(cfg, "spectral", rows, nil, note)
 
 for vi, veh in ipairs(vehicles) do
   for _, what in ipairs { "ratio", "dlc" } do
@@ -117,7 +115,7 @@ for vi, veh in ipairs(vehicles) do
       curves[#curves + 1] = cur
       if what == "dlc" then curves[#curves + 1] = curt end
     end
-    paper.plot(cfg, fmt("spectral_%s_%s", what, veh.name), {
+    scenario.plot(cfg, fmt("spectral_%s_%s", what, veh.name), {
       curves = curves, style = "linespoints", xlabel = "speed (km/h)",
       ylabel = what == "ratio" and "spectral / time-domain DLC (worst axle)" or "DLC (worst axle)",
       hlines = what == "ratio" and { { y = 1, title = "equal" } } or nil,

@@ -10,9 +10,8 @@
 -- writes DIR/vehicles.txt/.csv/.json (one row per vehicle, class and speed),
 -- vehicles_axles.csv (one row per axle), vehicles_esal.png/.svg and
 -- vehicles_dlc.png/.svg; DIR defaults to results/vehicles
-local paper = require "vrsh.paper"
+local scenario = require "vrsh.scenario"
 local report = require "vrsh.report"
-local plot = require "vrsh.plot"
 local fmt = string.format
 
 local P0 = 80e3                      -- the standard axle, N (18 kip)
@@ -29,13 +28,13 @@ usage: vrsh scenarios/vehicles.lua [DIR] [--quick] [--seeds=N] [--length=M] [--w
   --length=M  road length of each run in m (default 500)
   --workers=N worker threads (default: every core)]]
 
-local cfg = require("vrsh.scenario").options("vehicles", arg, {
+local cfg = scenario.options("vehicles", arg, {
   full = full, quick = quick, usage = usage,
   numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
 
 -- The runs -----------------------------------------------------------------------
 
-local wall0 = paper.now()
+local wall0 = scenario.now()
 local vehicles = {}
 for i, entry in ipairs(truck.library()) do
   local t = truck.new(entry.name)
@@ -148,21 +147,7 @@ report.json({ rows = rows, axles = axle_rows, length_m = cfg.length, seeds = cfg
 
 -- Plots ------------------------------------------------------------------------
 
-local plotted = {}
-local function draw(name, o)
-  for _, ext in ipairs(cfg.formats) do
-    local po = {}
-    for k, v in pairs(o) do po[k] = v end
-    po.file = cfg.dir .. "/" .. name .. "." .. ext
-    po.size = po.size or { 900, 560 }
-    local pok, err = pcall(plot.curves, po)
-    if not pok then
-      io.stderr:write("vehicles: no plot ", name, ".", ext, ": ", tostring(err), "\n")
-      return
-    end
-    plotted[#plotted + 1] = po.file
-  end
-end
+local plotted0 = #scenario.plotted
 
 -- ESAL per tonne against speed, one curve per vehicle and class
 local esal_curves, by = {}, {}
@@ -175,7 +160,7 @@ for _, r in ipairs(rows) do
   local c = by[key]
   c.x[#c.x + 1] = r.speed; c.y[#c.y + 1] = r.esal_per_t
 end
-draw("vehicles_esal", { curves = esal_curves,
+scenario.plot(cfg, "vehicles_esal", { curves = esal_curves,
   title = "Road wear per pass and tonne (fourth-power law, 80 kN standard axle)",
   xlabel = "speed (km/h)", ylabel = "ESAL per tonne of gross weight",
   xrange = { cfg.speeds[1] - 2, cfg.speeds[#cfg.speeds] + 2 } })
@@ -192,8 +177,9 @@ for _, veh in ipairs(vehicles) do
   end
   if #c.x > 0 then curves[#curves + 1] = c end
 end
-draw("vehicles_dlc", { curves = curves, title = fmt("DLC per axle, ISO 8608 class %s, %g km/h", worst_class, top),
+scenario.plot(cfg, "vehicles_dlc", { curves = curves, title = fmt("DLC per axle, ISO 8608 class %s, %g km/h", worst_class, top),
   xlabel = "axle", ylabel = "DLC", xrange = { 0.5, maxaxles + 0.5 } })
 
-print(fmt("\n%d plot files and the tables (txt, CSV, JSON) are in %s/ (%.1f s)", #plotted, cfg.dir, paper.now() - wall0))
+print(fmt("\n%d plot files and the tables (txt, CSV, JSON) are in %s/ (%.1f s)", #scenario.plotted - plotted0, cfg.dir,
+  scenario.now() - wall0))
 return rows, axle_rows

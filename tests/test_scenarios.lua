@@ -7,6 +7,7 @@
 -- The scenarios run in this process (their return values are the tables);
 -- paper.lua also runs as a command, as `make demo` runs it.
 local paper = require "vrsh.paper"
+local figures = paper
 local VRSH = os.getenv("VRSH") or "./vrsh"
 
 local function readall(p) local f = io.open(p, "rb"); if not f then return nil end local s = f:read("a"); f:close(); return s end
@@ -81,23 +82,37 @@ local function files(dir, names)
   end
 end
 
-test("paper helpers: options, crossing, comparison format", function()
+test("paper helpers: options, the assumed parameters", function()
   fails("unknown option '%-%-qick'", paper.options, { "--qick" }, "x")
   fails("x: option %-%-seeds must be an integer >= 1 %(got '2.5'%)", paper.options, { "--seeds=2.5" }, "x")
   fails("option %-%-length must be a number >= 100 %(got 'ten'%)", paper.options, { "--length=ten" }, "x")
   fails("more than one output directory", paper.options, { "a", "b" }, "x")
   local d = tmpdir() .. "/a/b"
   local cfg = paper.options({ d, "--quick", "--seeds=3" })
-  check(cfg.dir == d and cfg.quick and cfg.seeds == 3 and cfg.length == 150, "options parsed")
+  check(cfg.dir == d and cfg.quick and cfg.seeds == 3 and cfg.length == 150 and cfg.workers == nil, "options parsed")
   check(os.execute('[ -d "' .. d .. '" ]'), "output directory created")
-  -- nu = 1 + m^2/4 crosses 1.56 at m = sqrt(2.24); linear interpolation between 1.4 and 1.6
-  local xs, ys = {}, {}
-  for m = 1, 8 do xs[m] = 0.2 * m + 0.2; ys[m] = 1 + xs[m] ^ 2 / 4 end
-  local x = paper.crossing(xs, ys, 1.56)
-  local a, b = 1.4, 1.6
-  near(x, a + (1.56 - (1 + a * a / 4)) * (b - a) / ((b * b - a * a) / 4), 1e-12, 0, "crossing")
-  check(paper.crossing(xs, ys, 3) == nil, "no crossing above the curve")
-  check(paper.assumed_text():find("Kk = 1e%+07") and paper.assumed_text():find("vmu = 0.01"), "assumed list")
+  -- the defaults are copied: a scenario that changes its cfg leaves the next one's alone
+  cfg.fig5.speed = 1
+  check(paper.options({ d, "--quick" }).fig5.speed == 72, "nested defaults copied")
+  check(paper.options({ d, "--workers=3" }).workers == 3 and paper.options({ d }).length == 500, "full form, workers")
+  check(figures.assumed_text():find("Kk = 1e%+07") and figures.assumed_text():find("vmu = 0.01"), "assumed list")
+  -- paper.* keeps the scenario helpers' old names: the same functions
+  local scenario = require "vrsh.scenario"
+  for _, k in ipairs { "save", "plot", "curves", "now", "mkdir", "number_option", "plotted" } do
+    check(paper[k] == scenario[k], "paper.%s is scenario.%s", k, k)
+  end
+end)
+
+test("scenario.load finds a file beside the running script", function()
+  local d = tmpdir()
+  local f = assert(io.open(d .. "/helper.lua", "w"))
+  f:write("return {answer = 42}\n")
+  f:close()
+  local saved = arg
+  arg = { [0] = d .. "/main.lua" }
+  local ok, m = pcall(require("vrsh.scenario").load, "helper.lua")
+  arg = saved
+  check(ok and m.answer == 42, "load: %s", tostring(m))
 end)
 
 test("fig5: histories written, statistics agree with vrsh-model(7), THE PAPER'S TRUCK and the C metrics", function()
@@ -147,14 +162,14 @@ test("fig6_7: files; factors scale with the ISO 8608 amplitude", function()
     -- axles; the front axle's leaf-spring friction (a larger share of its load)
     -- keeps it further from linear ...
     for _, pair in ipairs { { "A", "B" }, { "B", "C" } } do
-      local lo, hi = paper.row_at(grid, pair[1], v), paper.row_at(grid, pair[2], v)
+      local lo, hi = figures.row_at(grid, pair[1], v), figures.row_at(grid, pair[2], v)
       for a = 2, 5 do
         local ratio = hi["dlc" .. a] / lo["dlc" .. a]
         check(ratio > 1.75 and ratio < 2.25, "dlc%d %s/%s at %d km/h = %.3f, expected about 2", a, pair[2], pair[1], v, ratio)
       end
     end
     -- ... and the lower bound of the class (Gd0 / 2) divides it by sqrt 2
-    local m, l = paper.row_at(grid, "C", v), paper.row_at(grid, "C lower", v)
+    local m, l = figures.row_at(grid, "C", v), figures.row_at(grid, "C lower", v)
     for a = 1, 5 do near(l["dlc" .. a] / m["dlc" .. a], 1 / math.sqrt(2), a == 1 and 0.1 or 0.04, 0, "C lower/mean dlc" .. a) end
     for _, r in ipairs(grid) do
       if r.speed == v then
@@ -166,35 +181,42 @@ test("fig6_7: files; factors scale with the ISO 8608 amplitude", function()
       end
     end
     -- rougher roads, lower kdmin (worst axle): A > C > E
-    local kA, kC, kE = paper.row_at(grid, "A", v).kdmin, paper.row_at(grid, "C", v).kdmin, paper.row_at(grid, "E", v).kdmin
+    local kA, kC, kE = figures.row_at(grid, "A", v).kdmin, figures.row_at(grid, "C", v).kdmin, figures.row_at(grid, "E", v).kdmin
     check(kA > kC and kC >= kE, "kdmin A %.3f > C %.3f >= E %.3f at %d km/h", kA, kC, kE, v)
   end
 end)
 
-test("safe_speed: each speed agrees with sweep.safe_speed and holds at v, fails at v + 1", function()
+test("safe_speed: each speed agrees with sweep.safe_speed, holds at v and fails at v + 1", function()
   local d = tmpdir()
   local safe = scenario("safe_speed", d)
   files(d, { "safe_speed.txt", "safe_speed.csv", "safe_speed.json" })
   check(#safe == 12, "3 levels x 2 bounds x 2 criteria (got %d)", #safe)
   local cfg = paper.options({ d, "--quick" })
+  -- the two criteria as plain limits (1 - 1.9 DLC >= 0.5 is DLC <= 0.5 / 1.9)
   local limits = { kdmin = { kdmin = 0.5, kdmax = 1.5 }, fit = { dlc = 0.5 / 1.9, kdmax = 1.5 } }
+  local function holds(r, crit)
+    for a = 1, 5 do
+      if r["kdmax" .. a] > 1.5 then return false end
+      if crit == "kdmin" and r["kdmin" .. a] < 0.5 then return false end
+      if crit == "fit" and 1 - 1.9 * r["dlc" .. a] < 0.5 then return false end
+    end
+    return true
+  end
   local checked = 0
   for _, s in ipairs(safe) do
     if s.level ~= "E" then
       local v = sweep.safe_speed { class = paper.class_spec(s.level, s.bound), road = { length = cfg.length },
         seeds = cfg.seeds, limits = limits[s.criterion], range = { cfg.speeds[1], cfg.speeds[#cfg.speeds] },
         scan = cfg.speeds[#cfg.speeds] - cfg.speeds[1], quiet = true }
-      check(v == s.safe_speed, "%s %s: paper.lua %s, sweep.safe_speed %s", s.class, s.criterion,
+      check(v == s.safe_speed, "%s %s: the scenario %s, sweep.safe_speed %s", s.class, s.criterion,
         tostring(s.safe_speed), tostring(v))
       if s.safe_speed and s.safe_speed < cfg.speeds[#cfg.speeds] then
         local rows = sweep.run { classes = { paper.class_spec(s.level, s.bound) }, speeds = { s.safe_speed, s.safe_speed + 1 },
           seeds = cfg.seeds, road = { length = cfg.length }, quiet = true }
-        local crit = s.criterion == "fit" and paper.criteria[2] or paper.criteria[1]
-        for _, r in ipairs(rows) do
-          for a = 1, 5 do r["kdfit" .. a] = math.max(0, 1 - 1.9 * r["dlc" .. a]) end
-        end
-        check(paper.violation(rows[1], crit) == nil, "%s %s holds at %d", s.class, s.criterion, s.safe_speed)
-        check(paper.violation(rows[2], crit) ~= nil, "%s %s fails at %d", s.class, s.criterion, s.safe_speed + 1)
+        check(holds(rows[1], s.criterion), "%s %s holds at %d", s.class, s.criterion, s.safe_speed)
+        check(not holds(rows[2], s.criterion), "%s %s fails at %d", s.class, s.criterion, s.safe_speed + 1)
+        check(s.limited_by:find(" at " .. (s.safe_speed + 1) .. " km/h", 1, true), "%s %s: limited_by %s", s.class, s.criterion,
+          s.limited_by)
         checked = checked + 1
       end
     end
@@ -225,7 +247,7 @@ test("fig8: nu vs multipliers; multiplier 1 is the plain truck of fig6_7", funct
   near(byfam.KT[2.5].dlc2, direct.dlc2, 1e-12, 0, "dlc2 KT x2.5")
   -- multiplier 1 of either family is the plain truck: fig6_7's level B row at 72 km/h
   if grid then
-    local b = paper.row_at(grid, "B", 72)
+    local b = figures.row_at(grid, "B", 72)
     for _, fam in ipairs { "KT", "K" } do
       for a = 1, 5 do near(byfam[fam][1]["dlc" .. a], b["dlc" .. a], 1e-12, 0, fam .. " x1 dlc" .. a) end
     end
