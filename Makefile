@@ -171,13 +171,14 @@ $(B)/bench/bench_core: bench/bench_core.c bench/paper_rhs.c bench/paper_rhs.h $(
 
 install: vrsh
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man7 $(DESTDIR)$(SHAREDIR)/lua \
-	    $(DESTDIR)$(SHAREDIR)/lua/vehicles
+	    $(DESTDIR)$(SHAREDIR)/lua/vehicles $(DESTDIR)$(SHAREDIR)/scenarios
 	install -m 755 vrsh $(DESTDIR)$(BINDIR)/vrsh
 	install -m 644 man/vrsh.1 $(DESTDIR)$(MANDIR)/man1/vrsh.1
 	install -m 644 man/vrsh-lua.7 $(DESTDIR)$(MANDIR)/man7/vrsh-lua.7
 	install -m 644 man/vrsh-model.7 $(DESTDIR)$(MANDIR)/man7/vrsh-model.7
 	install -m 644 lua/*.lua $(DESTDIR)$(SHAREDIR)/lua/
 	install -m 644 lua/vehicles/*.lua $(DESTDIR)$(SHAREDIR)/lua/vehicles/
+	install -m 644 scenarios/*.lua $(DESTDIR)$(SHAREDIR)/scenarios/
 
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/vrsh $(DESTDIR)$(MANDIR)/man1/vrsh.1 $(DESTDIR)$(MANDIR)/man7/vrsh-lua.7 \

@@ -3,7 +3,8 @@
 -- usage: vrsh scenarios/fig5.lua [DIR] [--quick]   (DIR default results/paper)
 -- writes fig5.txt/.csv/.json, fig5_forces.csv (t_s, F1L_kN .. F4R_kN), fig5_axle1..4.png/.svg
 local paper = require "vrsh.paper"
+local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "fig5")
-local out = paper.fig5(cfg)
+local out = figures.fig5(cfg)
 print("results in " .. cfg.dir)
 return out

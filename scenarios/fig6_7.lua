@@ -4,9 +4,10 @@
 -- usage: vrsh scenarios/fig6_7.lua [DIR] [--quick] [--seeds=N] [--length=M]
 -- writes kd_speed.txt/.csv/.json, fig6_*.png/.svg, fig7_*.png/.svg
 local paper = require "vrsh.paper"
+local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "fig6_7")
 local t0 = paper.now()
-local rows = paper.kd_speed(cfg)
-paper.fig6_7(cfg, rows)
+local rows = figures.kd_speed(cfg)
+figures.fig6_7(cfg, rows)
 print(string.format("results in %s (%.1f s)", cfg.dir, paper.now() - t0))
 return rows

@@ -5,7 +5,8 @@
 -- usage: vrsh scenarios/fig8.lua [DIR] [--quick] [--seeds=N] [--length=M]
 -- writes fig8.txt/.csv/.json, fig8_crossing.*, fig8_KT.png/.svg, fig8_K.png/.svg
 local paper = require "vrsh.paper"
+local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "fig8")
-local rows, cross = paper.fig8(cfg)
+local rows, cross = figures.fig8(cfg)
 print("results in " .. cfg.dir)
 return rows, cross

@@ -8,7 +8,8 @@
 -- writes kdmin_length.txt/.csv/.json, kdmin_length.png/.svg and one picture per
 -- level (kdmin_length_C.png, ..._C_lower.png, ...)
 local paper = require "vrsh.paper"
+local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "kdmin_length")
-local rows = paper.kdmin_length(cfg)
+local rows = figures.kdmin_length(cfg)
 print("results in " .. cfg.dir)
 return rows

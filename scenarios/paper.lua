@@ -5,6 +5,8 @@
 -- usage: vrsh scenarios/paper.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
 -- Tables (txt, CSV, JSON) and plots (PNG, SVG) land in DIR (default results/paper).
 local paper = require "vrsh.paper"
+local figures = require("vrsh.scenario").load "figures.lua"
+local report = require "vrsh.report"
 local fmt = string.format
 local cfg = paper.cli(arg, "paper")
 local wall0, cpu0 = paper.now(), os.clock()
@@ -20,19 +22,19 @@ print(fmt("vrsh %s: the paper reproduction -> %s%s", vrsh.version or "", cfg.dir
 print(fmt("runs: %g m of road each (the record is that minus the warm-up), %d seeds, rk4 dt 1 ms\n",
   cfg.length, cfg.seeds))
 
-timed("fig5", paper.fig5, cfg)
-local grid = timed("fig6-7 grid", paper.kd_speed, cfg)
-timed("fig6-7 tables and plots", paper.fig6_7, cfg, grid)
-local safe = timed("safe speeds", paper.safe_speeds, cfg, grid, { "C", "D", "E" })
-paper.save_safe(cfg, safe)
-local _, cross = timed("fig8", paper.fig8, cfg)
-local rec = timed("kdmin vs record length", paper.kdmin_length, cfg)
+timed("fig5", figures.fig5, cfg)
+local grid = timed("fig6-7 grid", figures.kd_speed, cfg)
+timed("fig6-7 tables and plots", figures.fig6_7, cfg, grid)
+local safe = timed("safe speeds", figures.safe_speeds, cfg, grid, { "C", "D", "E" })
+figures.save_safe(cfg, safe)
+local _, cross = timed("fig8", figures.fig8, cfg)
+local rec = timed("kdmin vs record length", figures.kdmin_length, cfg)
 
-local cmp = paper.compare(cfg, { grid = grid, safe = safe, cross = cross })
+local cmp = figures.compare(cfg, { grid = grid, safe = safe, cross = cross })
 local wall, cpu = paper.now() - wall0, os.clock() - cpu0
 local title = fmt("The paper (vrsh-model(7), THE PAPER'S RESULTS) beside vrsh: Gd0 at the class's geometric mean (vrsh's default) and at its\n"
   .. "lower bound; diff = vrsh - paper; closer = the Gd0 that is nearer the paper.")
-local text = paper.compare_text(cmp, title)
+local text = figures.compare_text(cmp, title)
 
 -- what the record-length study says about kdmin
 local notes = {}
@@ -62,7 +64,7 @@ local summary = table.concat({
   text, "",
   "kdmin is the minimum of the record, so it depends on the record length:",
   table.concat(notes, "\n"), "",
-  paper.assumed_text(), "",
+  figures.assumed_text(), "",
   fmt("Wall time %.1f s (CPU %.1f s on all threads, %d workers), by part:", wall, cpu, cfg.workers or paper.cores()),
 }, "\n")
 local tlines = {}

@@ -20,11 +20,12 @@ else
     fail "make install DESTDIR=... PREFIX=/usr succeeds" "$(tail -n 5 "$tmp/log")"
 fi
 missing=
-for f in usr/bin/vrsh usr/share/man/man1/vrsh.1 usr/share/man/man7/vrsh-lua.7 usr/share/vrsh/lua/init.lua usr/share/vrsh/lua/help.lua; do
+for f in usr/bin/vrsh usr/share/man/man1/vrsh.1 usr/share/man/man7/vrsh-lua.7 usr/share/vrsh/lua/init.lua usr/share/vrsh/lua/help.lua \
+         usr/share/vrsh/scenarios/paper.lua usr/share/vrsh/scenarios/figures.lua; do
     [ -f "$root/$f" ] || missing="$missing $f"
 done
-[ -z "$missing" ] && pass "the binary, both man pages and the Lua modules are installed" \
-    || fail "the binary, both man pages and the Lua modules are installed" "missing:$missing"
+[ -z "$missing" ] && pass "the binary, both man pages, the Lua modules and the scenarios are installed" \
+    || fail "the binary, both man pages, the Lua modules and the scenarios are installed" "missing:$missing"
 [ -x "$root/usr/bin/vrsh" ] && pass "the binary is executable" || fail "the binary is executable" "mode $(stat -c %a "$root/usr/bin/vrsh" 2>&1)"
 for m in man1/vrsh.1 man7/vrsh-lua.7; do
     if command -v groff >/dev/null; then
@@ -44,6 +45,11 @@ out=$(cd "$tmp/elsewhere" && HOME=$tmp VRSH_HISTORY= "$root/usr/bin/vrsh" -q -e 
 printf 'print(6 * 7)\n' >"$tmp/elsewhere/s.lua"
 out=$(cd "$tmp/elsewhere" && "$root/usr/bin/vrsh" s.lua 2>&1)
 [ "$out" = 42 ] && pass "the installed vrsh runs a script in the current directory" || fail "the installed vrsh runs a script" "$out"
+# an installed scenario finds the figure code beside it (scenarios/figures.lua), from any directory
+out=$(cd "$tmp/elsewhere" && "$root/usr/bin/vrsh" -q "$root/usr/share/vrsh/scenarios/fig5.lua" out --quick 2>&1)
+[ -s "$tmp/elsewhere/out/fig5.csv" ] && [ -s "$tmp/elsewhere/out/fig5_forces.csv" ] \
+    && pass "an installed paper scenario runs from another directory" \
+    || fail "an installed paper scenario runs from another directory" "$(printf '%s' "$out" | tail -n 5)"
 if cmp -s "$root/usr/share/man/man1/vrsh.1" "$top/man/vrsh.1" && cmp -s "$root/usr/share/vrsh/lua/init.lua" "$top/lua/init.lua"; then
     pass "installed files are the sources' copies"
 else fail "installed files are the sources' copies" "differ"; fi

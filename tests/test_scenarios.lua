@@ -7,7 +7,7 @@
 -- The scenarios run in this process (their return values are the tables);
 -- paper.lua also runs as a command, as `make demo` runs it.
 local paper = require "vrsh.paper"
-local figures = paper
+local figures = dofile("scenarios/figures.lua")
 local VRSH = os.getenv("VRSH") or "./vrsh"
 
 local function readall(p) local f = io.open(p, "rb"); if not f then return nil end local s = f:read("a"); f:close(); return s end
