@@ -56,14 +56,8 @@ M.spec = {
     rec = { classes = { "C" }, speed = 72, length = 400, seeds = 1, windows = { 25, 100, 300 }, roads = { 100, 300 } },   -- multiples of the first
   },
   dir = "results/paper",
-  numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } },
-  usage = [[
-usage: vrsh SCENARIO [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
-  DIR        output directory (default results/paper)
-  --quick    a short form (short roads, two speeds, few seeds) for tests
-  --seeds=N  seeds averaged per point (default 4)
-  --length=M road length of each run in m (default 500)
-  --workers=N worker threads (default: every core)]],
+  quick_help = "a short form (short roads, two speeds, few seeds) for tests",
+  numbers = { scenario.seeds "seeds averaged per point", scenario.length() },
 }
 
 -- paper.options(argv [, name]) -> cfg of a paper scenario; raises on a bad

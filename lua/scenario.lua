@@ -5,12 +5,15 @@
 -- clock, and the Lua files beside the script (load).
 -- scenario.options(name, argv, spec) reads the command line.  spec.full and
 -- spec.quick are the two sets of defaults (tables of any fields); spec.numbers
--- names the numeric options a user may set, each {integer = bool, min =
--- number}; the result is a copy of the chosen defaults with the options given
--- laid over it, plus name, dir (spec.dir or results/NAME, created), quick
--- (boolean), workers (nil: every core) and formats (png; png and svg in the
--- full form).  A bad command line prints "vrsh: why" and the usage and exits
--- with status 2; -h prints the usage and exits 0.
+-- lists the numeric options a user may set, each {KEY, integer = bool, min =
+-- number, help = text [, arg = metavariable]} (scenario.seeds() and
+-- scenario.length() are the common two; the older form {KEY = {integer =,
+-- min =}} with a spec.usage text works too); the usage is made from them and
+-- spec.quick_help.  The result is a copy of the chosen defaults with the
+-- options given laid over it, plus name, dir (spec.dir or results/NAME,
+-- created), quick (boolean), workers (nil: every core) and formats (png; png
+-- and svg in the full form).  A bad command line prints "vrsh: why" and the
+-- usage and exits with status 2; -h prints the usage and exits 0.
 local report = require "vrsh.report"
 local plot = require "vrsh.plot"
 local fmt = string.format
@@ -43,10 +46,50 @@ function M.mkdir(dir, name)
   if not ok then error(fmt("%s: cannot create the output directory '%s'", name or "scenario", dir), 0) end
 end
 
+-- the numeric options most scenarios take
+function M.seeds(help)
+  return { "seeds", integer = true, min = 1, help = help or "roads (seeds) averaged per point" }
+end
+function M.length(help)
+  return { "length", integer = false, min = 100, arg = "M", help = help or "road length of each run in m" }
+end
+
+-- the numeric options of spec by name ({integer =, min =}), in order
+local function numeric(spec)
+  local byname, order = {}, {}
+  for k, v in pairs(spec.numbers or {}) do
+    if type(k) == "string" then byname[k] = v; order[#order + 1] = k end
+  end
+  table.sort(order)
+  for _, v in ipairs(spec.numbers or {}) do byname[v[1]] = v; order[#order + 1] = v[1] end
+  return byname, order
+end
+
+-- scenario.usage(name, spec) -> the text of -h: spec.usage, or made from the
+-- options (each with its default from spec.full)
+function M.usage(name, spec)
+  if spec.usage then return spec.usage end
+  local byname, order = numeric(spec)
+  local head, lines = { fmt("usage: vrsh scenarios/%s.lua [DIR] [--quick]", name) }, {}
+  local function line(opt, text) lines[#lines + 1] = fmt("  %-11s %s", opt, text) end
+  line("DIR", fmt("output directory (default %s)", spec.dir or ("results/" .. name)))
+  line("--quick", spec.quick_help or "a short form for tests")
+  for _, k in ipairs(order) do
+    local o = byname[k]
+    local opt = fmt("--%s=%s", k, o.arg or "N")
+    head[#head + 1] = "[" .. opt .. "]"
+    local default = spec.full and spec.full[k]
+    line(opt, (o.help or k) .. (default ~= nil and fmt(" (default %s)", tostring(default)) or ""))
+  end
+  head[#head + 1] = "[--workers=N]"
+  line("--workers=N", "worker threads (default: every core)")
+  return table.concat(head, " ") .. "\n" .. table.concat(lines, "\n")
+end
+
 -- scenario.parse(name, argv, spec) -> cfg, as scenario.options, but a usage
 -- error raises (the message without a position) instead of exiting
 function M.parse(name, argv, spec)
-  local numbers = spec.numbers or {}
+  local numbers = numeric(spec)
   local dir, isquick, given = nil, false, {}
   for i = 1, #(argv or {}) do
     local a = argv[i]
@@ -55,8 +98,8 @@ function M.parse(name, argv, spec)
     elseif key and (numbers[key] or key == "workers") then
       local n = numbers[key] or { integer = true, min = 1 }
       given[key] = M.number_option(name, a, n.integer, n.min)
-    elseif a == "-h" or a == "--help" then print(spec.usage); os.exit(0)
-    elseif a:sub(1, 1) == "-" then error(fmt("%s: unknown option '%s'\n%s", name, a, spec.usage), 0)
+    elseif a == "-h" or a == "--help" then print(M.usage(name, spec)); os.exit(0)
+    elseif a:sub(1, 1) == "-" then error(fmt("%s: unknown option '%s'\n%s", name, a, M.usage(name, spec)), 0)
     elseif dir == nil then dir = a
     else error(fmt("%s: more than one output directory ('%s', '%s')", name, dir, a), 0) end
   end
@@ -97,6 +140,18 @@ function M.load(file)
   local script = rawget(_G, "arg") and arg[0]
   local dir = type(script) == "string" and script:match("^(.*)/[^/]*$") or "."
   return dofile(dir .. "/" .. file)
+end
+
+-- scenario.roads(cfg) -> roads[class][k]: the ISO 8608 road of each class
+-- of cfg.classes for the seeds k = 1 .. cfg.seeds, cfg.length m long (the
+-- same roads for every vehicle and speed of a scenario)
+function M.roads(cfg)
+  local roads = {}
+  for _, c in ipairs(cfg.classes) do
+    roads[c] = {}
+    for k = 1, cfg.seeds do roads[c][k] = road.iso8608 { class = c, length = cfg.length, seed = k } end
+  end
+  return roads
 end
 
 -- Output -----------------------------------------------------------------------

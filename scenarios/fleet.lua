@@ -14,17 +14,10 @@ local fmt = string.format
 
 local full = { passes = 200, length = 1000 }
 local quick = { passes = 20, length = 200 }
-local usage = [[
-usage: vrsh scenarios/fleet.lua [DIR] [--quick] [--passes=N] [--length=M] [--workers=N]
-  DIR         output directory (default results/fleet)
-  --quick     a short form (20 passes, 200 m) for tests
-  --passes=N  passes per fleet (default 200)
-  --length=M  road length in m (default 1000)
-  --workers=N worker threads (default: every core)]]
 
 local cfg = scenario.options("fleet", arg, {
-  full = full, quick = quick, usage = usage,
-  numbers = { passes = { integer = true, min = 2 }, length = { integer = false, min = 100 } } })
+  full = full, quick = quick, quick_help = "a short form (20 passes, 200 m) for tests",
+  numbers = { { "passes", integer = true, min = 2, help = "passes per fleet" }, scenario.length("road length in m") } })
 local wall0 = scenario.now()
 
 local r = road.iso8608 { class = "C", length = cfg.length, seed = 1 }

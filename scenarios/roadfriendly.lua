@@ -16,17 +16,10 @@ local fmt = string.format
 
 local full = { length = 500, seeds = 4, classes = { "B", "C", "D" }, speeds = { 50, 60, 70, 80, 90 } }
 local quick = { length = 150, seeds = 1, classes = { "C" }, speeds = { 60, 90 } }
-local usage = [[
-usage: vrsh scenarios/roadfriendly.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
-  DIR         output directory (default results/roadfriendly)
-  --quick     a short form (one class, two speeds, 150 m, one seed) for tests
-  --seeds=N   roads (seeds) averaged per point (default 4)
-  --length=M  road length of each run in m (default 500)
-  --workers=N worker threads (default: every core)]]
 
 local cfg = scenario.options("roadfriendly", arg, {
-  full = full, quick = quick, usage = usage,
-  numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
+  full = full, quick = quick, quick_help = "a short form (one class, two speeds, 150 m, one seed) for tests",
+  numbers = { scenario.seeds(), scenario.length() } })
 local wall0 = scenario.now()
 
 -- the air-suspended variant of the paper's truck: no friction; the links of

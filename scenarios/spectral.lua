@@ -15,27 +15,16 @@ local fmt = string.format
 local full = { length = 500, seeds = 4, classes = { "A", "B", "C", "D", "E" },
                speeds = { 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120 } }
 local quick = { length = 150, seeds = 1, classes = { "A", "C", "E" }, speeds = { 30, 90 } }
-local usage = [[
-usage: vrsh scenarios/spectral.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
-  DIR         output directory (default results/spectral)
-  --quick     a short form (3 classes, 2 speeds, 150 m, one seed) for tests
-  --seeds=N   roads (seeds) per time-domain point (default 4)
-  --length=M  road length of each run in m (default 500)
-  --workers=N worker threads (default: every core)]]
 
 local cfg = scenario.options("spectral", arg, {
-  full = full, quick = quick, usage = usage,
-  numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
+  full = full, quick = quick, quick_help = "a short form (3 classes, 2 speeds, 150 m, one seed) for tests",
+  numbers = { scenario.seeds("roads (seeds) per time-domain point"), scenario.length() } })
 
 local vehicles = { { name = "quynh2011", truck = truck.new() }, { name = "tractor6", truck = truck.new("tractor6") } }
 
 -- the time domain: every vehicle, class, speed and seed in one batch
 local wall0 = scenario.now()
-local roads = {}
-for _, c in ipairs(cfg.classes) do
-  roads[c] = {}
-  for k = 1, cfg.seeds do roads[c][k] = road.iso8608 { class = c, length = cfg.length, seed = k } end
-end
+local roads = scenario.roads(cfg)
 local jobs, keys = {}, {}
 for vi, veh in ipairs(vehicles) do
   for _, c in ipairs(cfg.classes) do

@@ -20,17 +20,10 @@ local P0 = 80e3                      -- the standard axle, N (18 kip)
 
 local full = { length = 500, seeds = 4, classes = { "C", "D" }, speeds = { 60, 80 } }
 local quick = { length = 150, seeds = 1, classes = { "C", "D" }, speeds = { 60, 80 } }
-local usage = [[
-usage: vrsh scenarios/vehicles.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]
-  DIR         output directory (default results/vehicles)
-  --quick     a short form (150 m roads, one seed) for tests
-  --seeds=N   roads (seeds) averaged per point (default 4)
-  --length=M  road length of each run in m (default 500)
-  --workers=N worker threads (default: every core)]]
 
 local cfg = scenario.options("vehicles", arg, {
-  full = full, quick = quick, usage = usage,
-  numbers = { seeds = { integer = true, min = 1 }, length = { integer = false, min = 100 } } })
+  full = full, quick = quick, quick_help = "a short form (150 m roads, one seed) for tests",
+  numbers = { scenario.seeds(), scenario.length() } })
 
 -- The runs -----------------------------------------------------------------------
 
@@ -45,11 +38,7 @@ for i, entry in ipairs(truck.library()) do
     description = entry.description }
 end
 
-local roads = {}
-for _, c in ipairs(cfg.classes) do
-  roads[c] = {}
-  for k = 1, cfg.seeds do roads[c][k] = road.iso8608 { class = c, length = cfg.length, seed = k } end
-end
+local roads = scenario.roads(cfg)
 
 local jobs, groups = {}, {}
 for _, veh in ipairs(vehicles) do

@@ -115,6 +115,26 @@ test("scenario.load finds a file beside the running script", function()
   check(ok and m.answer == 42, "load: %s", tostring(m))
 end)
 
+test("scenario.parse: the numeric options of a spec, and the usage made from them", function()
+  local S = require "vrsh.scenario"
+  local d = tmpdir()
+  local spec = { full = { n = 3, x = 1.5 }, quick = { n = 1, x = 1.5 }, quick_help = "tiny",
+    numbers = { { "n", integer = true, min = 2, help = "count" }, { "x", min = 0.5, arg = "X", help = "a ratio" } } }
+  local cfg = S.parse("demo", { d, "--n=5" }, spec)
+  check(cfg.n == 5 and cfg.x == 1.5 and cfg.name == "demo" and not cfg.quick and cfg.dir == d, "parsed")
+  check(S.parse("demo", { d, "--quick", "--x=0.75" }, spec).n == 1, "quick defaults")
+  fails("demo: option %-%-n must be an integer >= 2 %(got '1'%)", S.parse, "demo", { d, "--n=1" }, spec)
+  fails("demo: option %-%-x must be a number >= 0.5 %(got '0.25'%)", S.parse, "demo", { d, "--x=0.25" }, spec)
+  local u = S.usage("demo", spec)
+  check(u == "usage: vrsh scenarios/demo.lua [DIR] [--quick] [--n=N] [--x=X] [--workers=N]\n" ..
+    "  DIR         output directory (default results/demo)\n  --quick     tiny\n  --n=N       count (default 3)\n" ..
+    "  --x=X       a ratio (default 1.5)\n  --workers=N worker threads (default: every core)", "usage:\n%s", u)
+  -- the older form: numbers by name and a usage text of its own
+  local old = { full = { n = 3 }, quick = { n = 1 }, usage = "use me", numbers = { n = { integer = true, min = 1 } } }
+  check(S.parse("demo", { d, "--quick", "--n=4" }, old).n == 4 and S.usage("demo", old) == "use me", "older spec form")
+  fails("demo: unknown option '%-%-x=2'\nuse me", S.parse, "demo", { d, "--x=2" }, old)
+end)
+
 test("fig5: histories written, statistics agree with vrsh-model(7), THE PAPER'S TRUCK and the C metrics", function()
   local d = tmpdir()
   local out = scenario("fig5", d)
@@ -302,7 +322,7 @@ test("paper.lua as a command: the side-by-side table against the paper's results
   local ok, how, code = os.execute(VRSH .. ' -q scenarios/fig5.lua "' .. d .. '" --qick 2>"' .. d .. '/err2"')
   local err = readall(d .. "/err2")
   check(not ok and how == "exit" and code == 2, "exit status 2 (%s %s)", tostring(how), tostring(code))
-  check(err:find("fig5: unknown option '%-%-qick'") and err:find("usage: vrsh SCENARIO") and not err:find("traceback"),
+  check(err:find("fig5: unknown option '%-%-qick'") and err:find("usage: vrsh scenarios/fig5.lua [DIR] [--quick] [--seeds=N] [--length=M] [--workers=N]", 1, true) and not err:find("traceback"),
     "stderr: %s", err)
 end)
 
