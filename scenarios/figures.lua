@@ -195,9 +195,10 @@ M.criteria = {
 }
 
 -- M.safe_speeds(cfg, rows, levels): for every level x bound x criterion, the
--- highest speed below which the criterion holds at every speed of the grid
--- cfg.speeds, then bisection to 1 km/h (sweep.safe_speeds: the searches step
--- together, one batch per step; the grid's runs are those of rows)
+-- highest speed below which the criterion holds: the grid cfg.speeds first
+-- (its runs are those of rows), then bisection to 1 km/h below the lowest
+-- grid speed that breaks it (sweep.safe_speeds: the searches step together,
+-- one batch per step)
 function M.safe_speeds(cfg, rows, levels)
   local searches = { scan = cfg.speeds, seeds = cfg.seeds, road = { length = cfg.length }, known = rows,
                      workers = cfg.workers }
@@ -234,7 +235,8 @@ function M.save_safe(cfg, safe)
   local lines = {}
   for _, c in ipairs(M.criteria) do lines[#lines + 1] = fmt("  %-5s %s", c.name, c.text) end
   return S.save(cfg, "safe_speed", safe, cols,
-    fmt("Safe speeds, %g m records, mean of %d seeds, 1 km/h resolution; criteria:\n%s", cfg.length, cfg.seeds,
+    fmt("Safe speeds (the highest speed below which the criterion holds at every speed), %g m records, mean of %d "
+      .. "seeds, 1 km/h resolution; criteria:\n%s", cfg.length, cfg.seeds,
       table.concat(lines, "\n")), nil,
     { "class", "level", "bound", "Gd0", "criterion", "safe_speed", "safe_text", "paper", "limited_by", "holds_again" })
 end
