@@ -10,6 +10,7 @@ void road_free(Road *r)
 {
     if (!r) return;
     for (int s = 0; s < 2; s++) { free(r->h[s]); free(r->m[s]); }
+    free(r->cf);
     free(r);
 }
 
@@ -54,6 +55,23 @@ int road_build_spline(Road *r)
         if (!r->m[s]) return -1;
         build_track(r->n, r->dx, r->h[s], r->m[s]);
     }
+    /* the pieces' coefficients, computed once (road_eval used to compute
+     * them at every evaluation, with these operations: the values are the same) */
+    if (!r->cf) {
+        void *p = NULL;
+        if (posix_memalign(&p, 64, (r->n - 1) * 8 * sizeof(double)) != 0) return -1;
+        r->cf = p;
+    }
+    double d = r->dx;
+    for (size_t i = 0; i + 1 < r->n; i++)
+        for (int s = 0; s < 2; s++) {
+            const double *y = r->h[s] + i, *m = r->m[s] + i;
+            double *c = r->cf + 8 * i + 4 * s;
+            c[0] = y[0];
+            c[1] = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
+            c[2] = 0.5 * m[0];
+            c[3] = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
+        }
     return 0;
 }
 
@@ -300,11 +318,9 @@ Road *road_bump(double height, double length, double at, int sides, int shape,
 /* the integral of the spline piece of interval i from its start to t (0 <= t <= dx) */
 static double piece_integral(const Road *r, int side, size_t i, double t)
 {
-    double d = r->dx;
-    const double *y = r->h[side] + i, *m = r->m[side] + i;
-    double b = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
-    double c2 = 0.5 * m[0], c3 = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
-    return t * (y[0] + t * (0.5 * b + t * (c2 / 3.0 + t * 0.25 * c3)));
+    const double *c = r->cf + 8 * i + 4 * side;
+    double b = c[1], c2 = c[2], c3 = c[3];
+    return t * (c[0] + t * (0.5 * b + t * (c2 / 3.0 + t * 0.25 * c3)));
 }
 
 /* the integral from the start of interval i(x) to x, and that interval */

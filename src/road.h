@@ -8,7 +8,7 @@
 enum { ROAD_LEFT = 0, ROAD_RIGHT = 1 };
 
 /* the most samples per track a generated road may have (2500 km at 0.05 m;
- * the road then takes 1.6 GB), so a typo in length or dx fails cleanly */
+ * the road then takes 4.8 GB), so a typo in length or dx fails cleanly */
 #define ROAD_NMAX 5e7
 
 typedef struct Road {
@@ -16,6 +16,10 @@ typedef struct Road {
     double dx;       /* sample spacing, m (> 0) */
     double *h[2];    /* heights, m, shifted so h[s][0] = 0; [0] left, [1] right */
     double *m[2];    /* spline second derivatives at the samples, m[s][0] = m[s][n-1] = 0 */
+    /* the spline's pieces, for evaluation: interval i (< n - 1) holds at
+     * cf + 8 i + 4 s the cubic y + b t + c2 t^2 + c3 t^3 of track s, so one
+     * evaluation of both tracks reads one 64-byte cache line */
+    double *cf;
     double inv_dx;   /* 1 / dx */
     /* what is known about where it came from (NaN / "" when unknown) */
     char cls[4];     /* ISO 8608 class letter it was generated for */
@@ -69,12 +73,10 @@ static inline void road_eval(const Road *r, int side, double x, double *h, doubl
     double u = x * r->inv_dx;
     if (u >= (double)(r->n - 1)) { *h = r->h[side][r->n - 1]; *dh = 0.0; return; }
     size_t i = (size_t)u;
-    double d = r->dx, t = (u - (double)i) * d;
-    const double *y = r->h[side] + i, *m = r->m[side] + i;
-    /* S(t) = y0 + b t + m0/2 t^2 + (m1 - m0)/(6 d) t^3 on [x_i, x_i + d] */
-    double b = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
-    double c2 = 0.5 * m[0], c3 = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
-    *h = y[0] + t * (b + t * (c2 + t * c3));
+    double t = (u - (double)i) * r->dx;
+    const double *c = r->cf + 8 * i + 4 * side;
+    double b = c[1], c2 = c[2], c3 = c[3];
+    *h = c[0] + t * (b + t * (c2 + t * c3));
     *dh = b + t * (2.0 * c2 + t * 3.0 * c3);
 }
 
@@ -89,14 +91,12 @@ static inline void road_eval2(const Road *r, double x, double *h0, double *dh0, 
         return;
     }
     size_t i = (size_t)u;
-    double d = r->dx, t = (u - (double)i) * d;
-    for (int s = 0; s < 2; s++) {
-        const double *y = r->h[s] + i, *m = r->m[s] + i;
-        double b = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
-        double c2 = 0.5 * m[0], c3 = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
-        double hh = y[0] + t * (b + t * (c2 + t * c3)), dd = b + t * (2.0 * c2 + t * 3.0 * c3);
-        if (s == 0) { *h0 = hh; *dh0 = dd; } else { *h1 = hh; *dh1 = dd; }
-    }
+    double t = (u - (double)i) * r->dx;
+    const double *c = r->cf + 8 * i;
+    *h0 = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    *dh0 = c[1] + t * (2.0 * c[2] + t * 3.0 * c[3]);
+    *h1 = c[4] + t * (c[5] + t * (c[6] + t * c[7]));
+    *dh1 = c[5] + t * (2.0 * c[6] + t * 3.0 * c[7]);
 }
 
 /* Integral of track `side` over [a, b] (a <= b), m^2: the exact integral
