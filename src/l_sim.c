@@ -33,25 +33,6 @@ static const char *const opt_names[] = {
 static const char *const point_fields[] = { "name", "body", "x", "y", NULL };
 static const char *const record_fields[] = { "every", NULL };
 
-/* the number in field `name` of the table at idx; *given: whether the field is there */
-static double optnum(lua_State *L, int idx, const char *name, const char *fname, int *given)
-{
-    int t = vrsh_optfield(L, idx, name);
-    double v = NAN;
-    *given = t != LUA_TNIL;
-    if (t == LUA_TNUMBER) v = lua_tonumber(L, -1);
-    else if (t != LUA_TNIL)
-        luaL_error(L, "%s: option '%s' must be a number (got %s)", fname, name, luaL_typename(L, -1));
-    lua_pop(L, 1);
-    return v;
-}
-
-static int badopt(lua_State *L, const char *fname, const char *name, const char *rule, double got)
-{
-    char buf[32];
-    return luaL_error(L, "%s: option '%s' must be %s (got %s)", fname, name, rule, vrsh_fmtnum(buf, sizeof buf, got));
-}
-
 /* a string field of the point table at idx into dst; "" when absent */
 static void point_name(lua_State *L, int idx, const char *key, char *dst, size_t len, const char *fname, int i)
 {
@@ -94,9 +75,8 @@ static void read_points(lua_State *L, int idx, SimOptions *o, const char *fname)
             point_name(L, e, "name", p->name, sizeof p->name, fname, (int)i);
             if (!p->name[0]) luaL_error(L, "%s: option 'points'[%d] needs a name", fname, (int)i);
             point_name(L, e, "body", p->body, sizeof p->body, fname, (int)i);
-            int given;
-            p->x = optnum(L, e, "x", fn, &given);
-            p->y = optnum(L, e, "y", fn, &given);
+            vrsh_optnumber(L, e, fn, "x", &p->x);   /* finite numbers: sim_run checks */
+            vrsh_optnumber(L, e, fn, "y", &p->y);
         } else {
             luaL_error(L, "%s: option 'points'[%d] must be \"seat\" or {name =, body =, x =, y =} (got %s)", fname,
                        (int)i, pt == LUA_TSTRING ? lua_tostring(L, -1) : luaL_typename(L, -1));
@@ -115,26 +95,22 @@ void vrsh_sim_options(lua_State *L, int idx, SimOptions *o, const char *fname)
     idx = lua_absindex(L, idx);
     vrsh_checkopts(L, idx, fname, opt_names, VRSH_OPTS_LIST);
     sim_options_default(o);
-    int given;
-    double kmh = optnum(L, idx, "speed", fname, &given);
-    if (!given) luaL_error(L, "%s: option 'speed' (km/h) is required", fname);
-    if (!(kmh > 0.0)) badopt(L, fname, "speed", "> 0 km/h", kmh);
-    if (!(kmh <= MAX_KMH)) badopt(L, fname, "speed", "<= 300 km/h", kmh);
+    double kmh;
+    if (!vrsh_optnumber(L, idx, fname, "speed", &kmh)) luaL_error(L, "%s: option 'speed' (km/h) is required", fname);
+    vrsh_checknum(L, fname, "speed", kmh, 0.0, VRSH_LO_OPEN | VRSH_ONE_BOUND, MAX_KMH, " km/h");
     o->speed = kmh / 3.6;
-    /* the other numbers: finite, above 0 (or at least 0), below hi */
-    const struct { const char *name, *rule; double *dst; int open; double hi; } num[] = {
-        { "warmup", ">= 0 s", &o->warmup, 0, HUGE_VAL },   { "duration", "> 0 s", &o->duration, 1, HUGE_VAL },
-        { "distance", "> 0 m", &o->distance, 1, HUGE_VAL }, { "dt", "> 0 s", &o->dt, 1, HUGE_VAL },
-        { "rtol", "in (0, 1)", &o->rtol, 1, 1.0 },          { "atol", ">= 0", &o->atol, 0, HUGE_VAL },
-        { "out_dt", "> 0 s", &o->out_dt, 1, HUGE_VAL },
+    const struct { const char *name; double *dst; double lo; int rule; double hi; const char *unit; } num[] = {
+        { "warmup", &o->warmup, 0.0, 0, HUGE_VAL, " s" },
+        { "duration", &o->duration, 0.0, VRSH_LO_OPEN, HUGE_VAL, " s" },
+        { "distance", &o->distance, 0.0, VRSH_LO_OPEN, HUGE_VAL, " m" },
+        { "dt", &o->dt, 0.0, VRSH_LO_OPEN, HUGE_VAL, " s" },
+        { "rtol", &o->rtol, 0.0, VRSH_LO_OPEN | VRSH_HI_OPEN, 1.0, "" },
+        { "atol", &o->atol, 0.0, 0, HUGE_VAL, "" },
+        { "out_dt", &o->out_dt, 0.0, VRSH_LO_OPEN, HUGE_VAL, " s" },
     };
-    for (size_t i = 0; i < sizeof num / sizeof num[0]; i++) {
-        double v = optnum(L, idx, num[i].name, fname, &given);
-        if (!given) continue;
-        if (!(isfinite(v) && (num[i].open ? v > 0.0 : v >= 0.0) && v < num[i].hi))
-            badopt(L, fname, num[i].name, num[i].rule, v);
-        *num[i].dst = v;
-    }
+    for (size_t i = 0; i < sizeof num / sizeof num[0]; i++)
+        *num[i].dst = vrsh_optnum(L, idx, fname, num[i].name, *num[i].dst, num[i].lo, num[i].rule, num[i].hi,
+                                  num[i].unit);
     if (!isnan(o->duration) && !isnan(o->distance))
         luaL_error(L, "%s: give option 'duration' or 'distance', not both", fname);
     int t = vrsh_optfield(L, idx, "method");
@@ -157,9 +133,10 @@ void vrsh_sim_options(lua_State *L, int idx, SimOptions *o, const char *fname)
         char fn[64];
         snprintf(fn, sizeof fn, "%s: option 'record'", fname);
         vrsh_checkopts(L, -1, fn, record_fields, VRSH_OPTS_LIST);
-        double every = optnum(L, lua_gettop(L), "every", fn, &given);
-        if (!given) luaL_error(L, "%s: option 'record' as a table needs 'every' (s between rows)", fname);
-        if (!(isfinite(every) && every > 0.0)) badopt(L, fname, "record.every", "> 0 s", every);
+        double every;
+        if (!vrsh_optnumber(L, lua_gettop(L), fn, "every", &every))
+            luaL_error(L, "%s: option 'record' as a table needs 'every' (s between rows)", fname);
+        vrsh_checknum(L, fname, "record.every", every, 0.0, VRSH_LO_OPEN, HUGE_VAL, " s");
         o->record_every = every;
     }
     lua_pop(L, 1);
@@ -814,9 +791,8 @@ static int r_psd(lua_State *L)
     if (!lua_isnoneornil(L, 3)) {
         luaL_checktype(L, 3, LUA_TTABLE);
         vrsh_checkopts(L, 3, "result:psd", opts, VRSH_OPTS_LIST);
-        int given;
-        double s = optnum(L, 3, "segment", "result:psd", &given);
-        if (given) {
+        double s;
+        if (vrsh_optnumber(L, 3, "result:psd", "segment", &s)) {
             double k = floor(s / dt + 0.5);
             if (!(isfinite(s) && k >= 16 && k <= (double)n)) {
                 char b1[32], b2[32], b3[32];
@@ -826,11 +802,7 @@ static int r_psd(lua_State *L)
             }
             seg = (size_t)k;
         }
-        double ov = optnum(L, 3, "overlap", "result:psd", &given);
-        if (given) {
-            if (!(ov >= 0.0 && ov < 1.0)) badopt(L, "result:psd", "overlap", "in [0, 1)", ov);
-            ws.overlap = ov;
-        }
+        ws.overlap = vrsh_optnum(L, 3, "result:psd", "overlap", ws.overlap, 0.0, VRSH_HI_OPEN, 1.0, "");
         int t = vrsh_optfield(L, 3, "window");
         if (t != LUA_TNIL) {
             int w = -1;

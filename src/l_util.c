@@ -78,27 +78,43 @@ void vrsh_checkopts(lua_State *L, int idx, const char *fn, const char *const nam
     }
 }
 
-double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
-                   double lo, int loopen, double hi, const char *unit)
+int vrsh_optnumber(lua_State *L, int t, const char *fn, const char *key, double *v)
 {
-    double v;
-    char b1[32], b2[32];
-    if (t == 0) return def;
+    if (t == 0) return 0;
     int ty = vrsh_optfield(L, t, key);
-    if (ty == LUA_TNIL) { lua_pop(L, 1); return def; }
+    if (ty == LUA_TNIL) { lua_pop(L, 1); return 0; }
     if (ty != LUA_TNUMBER)                         /* not "100": numbers are numbers */
         luaL_error(L, "%s: option '%s' must be a number (got %s)", fn, key, luaL_typename(L, -1));
-    v = lua_tonumber(L, -1);
+    *v = lua_tonumber(L, -1);
     lua_pop(L, 1);
-    if (!isfinite(v) || (loopen ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-        char b3[32];
-        vrsh_fmtnum(b1, sizeof b1, lo); vrsh_fmtnum(b2, sizeof b2, hi); vrsh_fmtnum(b3, sizeof b3, v);
-        if (hi < HUGE_VAL && loopen)
-            luaL_error(L, "%s: option '%s' must be > %s and <= %s%s (got %s)", fn, key, b1, b2, unit, b3);
-        if (hi < HUGE_VAL)
-            luaL_error(L, "%s: option '%s' must be between %s and %s%s (got %s)", fn, key, b1, b2, unit, b3);
+    return 1;
+}
+
+void vrsh_checknum(lua_State *L, const char *fn, const char *key, double v, double lo, int rule, double hi,
+                   const char *unit)
+{
+    int loopen = rule & VRSH_LO_OPEN, hiopen = rule & VRSH_HI_OPEN;
+    int below = loopen ? !(v > lo) : !(v >= lo), above = hiopen ? !(v < hi) : !(v <= hi);
+    if (isfinite(v) && !below && !above) return;
+    char b1[32], b2[32], b3[32];
+    vrsh_fmtnum(b1, sizeof b1, lo); vrsh_fmtnum(b2, sizeof b2, hi); vrsh_fmtnum(b3, sizeof b3, v);
+    if (hi == HUGE_VAL || ((rule & VRSH_ONE_BOUND) && below))
         luaL_error(L, "%s: option '%s' must be %s %s%s (got %s)", fn, key, loopen ? ">" : ">=", b1, unit, b3);
-    }
+    if (rule & VRSH_ONE_BOUND)
+        luaL_error(L, "%s: option '%s' must be %s %s%s (got %s)", fn, key, hiopen ? "<" : "<=", b2, unit, b3);
+    if (hiopen)
+        luaL_error(L, "%s: option '%s' must be in %c%s, %s)%s (got %s)", fn, key, loopen ? '(' : '[', b1, b2, unit, b3);
+    if (loopen)
+        luaL_error(L, "%s: option '%s' must be > %s and <= %s%s (got %s)", fn, key, b1, b2, unit, b3);
+    luaL_error(L, "%s: option '%s' must be between %s and %s%s (got %s)", fn, key, b1, b2, unit, b3);
+}
+
+double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
+                   double lo, int rule, double hi, const char *unit)
+{
+    double v;
+    if (!vrsh_optnumber(L, t, fn, key, &v)) return def;
+    vrsh_checknum(L, fn, key, v, lo, rule, hi, unit);
     return v;
 }
 

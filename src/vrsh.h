@@ -66,14 +66,24 @@ void vrsh_checkopts(lua_State *L, int idx, const char *fn, const char *const nam
  * lua_next: an option is what the table holds, and reading it runs no
  * __index that could free a road being worked on); returns its type */
 int vrsh_optfield(lua_State *L, int idx, const char *key);
-/* the option checks every binding shares: optnum reads option `key` of the
- * table at t (t 0: no table) as a finite number in [lo, hi] (lo excluded when
- * loopen), def when absent, and raises "<fn>: option 'k' must be > 0 and <= 300
- * km/h (got -5)"; optchoice reads one of the strings of list (def when
- * absent) and returns its index, raising "<fn>: option 'k' must be 'a', 'b'
- * or 'c' (got 'x'; did you mean 'a'?)" */
+/* the option checks every binding shares.  optnumber reads option `key` of
+ * the table at t (t 0: no table): 0 when absent, 1 with the number in *v,
+ * and raises "<fn>: option 'k' must be a number (got string)" for anything
+ * else.  checknum raises unless v is finite and within the rule's bounds,
+ * naming them: "<fn>: option 'k' must be > 0 and <= 300 km/h (got -5)";
+ * rule 0 is [lo, hi], VRSH_LO_OPEN (1) excludes lo, VRSH_HI_OPEN excludes
+ * hi ("must be in (0, 1)"), VRSH_ONE_BOUND names only the bound that v
+ * breaks ("must be > 0 km/h", "must be <= 300 km/h"); hi HUGE_VAL is no
+ * upper bound ("must be >= 0 s").  optnum is the two together (def when
+ * absent).  optchoice reads one of the strings of list (def when absent)
+ * and returns its index, raising "<fn>: option 'k' must be 'a', 'b' or 'c'
+ * (got 'x'; did you mean 'a'?)" */
+enum { VRSH_LO_OPEN = 1, VRSH_HI_OPEN = 2, VRSH_ONE_BOUND = 4 };
+int vrsh_optnumber(lua_State *L, int t, const char *fn, const char *key, double *v);
+void vrsh_checknum(lua_State *L, const char *fn, const char *key, double v, double lo, int rule, double hi,
+                   const char *unit);
 double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
-                   double lo, int loopen, double hi, const char *unit);
+                   double lo, int rule, double hi, const char *unit);
 int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[]);
 /* optbool: true or false (def when absent), else "<fn>: option 'k' must be
  * true or false (got number)" */
