@@ -113,19 +113,10 @@ void vrsh_sim_options(lua_State *L, int idx, SimOptions *o, const char *fname)
                                   num[i].unit);
     if (!isnan(o->duration) && !isnan(o->distance))
         luaL_error(L, "%s: give option 'duration' or 'distance', not both", fname);
-    int t = vrsh_optfield(L, idx, "method");
-    if (t != LUA_TNIL) {
-        const char *m = lua_tostring(L, -1);
-        int found = -1;
-        for (int i = 0; t == LUA_TSTRING && i < SIM_NMETHODS; i++)
-            if (strcmp(m, sim_method_names[i]) == 0) found = i;
-        if (found < 0)
-            luaL_error(L, "%s: option 'method' must be one of rk4, rkf45, rkck, rk8pd (got %s)", fname,
-                       t == LUA_TSTRING ? m : luaL_typename(L, -1));
-        o->method = found;
-    }
-    lua_pop(L, 1);
-    t = vrsh_optfield(L, idx, "record");
+    const char *methods[SIM_NMETHODS + 1] = { NULL };   /* sim.c's names, NULL-terminated */
+    for (int i = 0; i < SIM_NMETHODS; i++) methods[i] = sim_method_names[i];
+    o->method = vrsh_optchoice(L, idx, fname, "method", sim_method_names[o->method], methods);
+    int t = vrsh_optfield(L, idx, "record");
     if (t != LUA_TNIL && t != LUA_TBOOLEAN && t != LUA_TTABLE)
         luaL_error(L, "%s: option 'record' must be a boolean (got %s) or a table {every = s}", fname, luaL_typename(L, -1));
     if (t == LUA_TBOOLEAN) o->record = lua_toboolean(L, -1);
@@ -140,17 +131,8 @@ void vrsh_sim_options(lua_State *L, int idx, SimOptions *o, const char *fname)
         o->record_every = every;
     }
     lua_pop(L, 1);
-    t = vrsh_optfield(L, idx, "cover");
-    if (t != LUA_TNIL) {
-        const char *sp = t == LUA_TSTRING ? lua_tostring(L, -1) : "";
-        int found = -1;
-        for (int i = 0; i < 3; i++) if (strcmp(sp, sim_cover_names[i]) == 0) found = i;
-        if (found < 0)
-            luaL_error(L, "%s: option 'cover' must be \"road\", \"event\" or \"auto\" (got %s)", fname,
-                       t == LUA_TSTRING ? sp : luaL_typename(L, -1));
-        o->cover = found;
-    }
-    lua_pop(L, 1);
+    const char *covers[] = { sim_cover_names[0], sim_cover_names[1], sim_cover_names[2], NULL };
+    o->cover = vrsh_optchoice(L, idx, fname, "cover", sim_cover_names[o->cover], covers);
     read_points(L, idx, o, fname);
     if (vrsh_optfield(L, idx, "initial") != LUA_TNIL && strncmp(fname, "simulate_batch", 14) == 0)
         luaL_error(L, "%s: option 'initial' is for simulate only (a batch job starts at rest)", fname);
@@ -803,15 +785,7 @@ static int r_psd(lua_State *L)
             seg = (size_t)k;
         }
         ws.overlap = vrsh_optnum(L, 3, "result:psd", "overlap", ws.overlap, 0.0, VRSH_HI_OPEN, 1.0, "");
-        int t = vrsh_optfield(L, 3, "window");
-        if (t != LUA_TNIL) {
-            int w = -1;
-            for (int i = 0; t == LUA_TSTRING && windows[i]; i++) if (strcmp(lua_tostring(L, -1), windows[i]) == 0) w = i;
-            if (w < 0) return luaL_error(L, "result:psd: option 'window' must be 'hann', 'hamming' or 'rect' (got %s)",
-                                         t == LUA_TSTRING ? lua_tostring(L, -1) : luaL_typename(L, -1));
-            ws.window = w == 0 ? WIN_HANN : w == 1 ? WIN_HAMMING : WIN_RECT;
-        }
-        lua_pop(L, 1);
+        ws.window = vrsh_optchoice(L, 3, "result:psd", "window", windows[ws.window], windows);
     }
     ws.seg = seg;
     /* the column as a one-track "road" in time: dx = the row interval;

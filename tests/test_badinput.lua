@@ -186,7 +186,7 @@ group("simulate", sim_ok, {
   { "zero dt", { "simulate:", "option 'dt' must be > 0 s (got 0)" }, sim{speed = 72, dt = 0} },
   { "NaN dt", { "simulate:", "option 'dt' must be > 0 s", "nan" }, sim{speed = 72, dt = 0/0} },
   { "dt so small it would never end", { "simulate:", "option 'dt'", "1e9 RK4 steps", "(got 1e-12)" }, sim{speed = 72, dt = 1e-12, warmup = 0} },
-  { "unknown method", { "simulate:", "option 'method' must be one of rk4, rkf45, rkck, rk8pd (got rk5)" }, sim{speed = 72, method = "rk5"} },
+  { "unknown method", { "simulate:", "option 'method' must be 'rk4', 'rkf45', 'rkck' or 'rk8pd' (got 'rk5'" }, sim{speed = 72, method = "rk5"} },
   { "warm-up longer than the run", { "simulate:", "the warm-up (100 s) is not shorter than the run" }, sim{speed = 72, warmup = 100} },
   { "negative warm-up", { "simulate:", "option 'warmup' must be >= 0 s (got -1)" }, sim{speed = 72, warmup = -1} },
   { "duration and distance", { "simulate:", "give option 'duration' or 'distance', not both" }, sim{speed = 72, duration = 1, distance = 2} },

@@ -50,7 +50,7 @@ test("an event road's default cover: every axle over the event and settled", fun
         .. "%(the default warm%-up: the rear%-most tyre 2 s on the road%): set a shorter 'warmup', a longer 'duration' "
         .. "or 'distance' %(or road%), or cover = \"event\"", simulate, t, b, { speed = 60, cover = "road" })
   fails("simulate: option 'record' must be a boolean %(got string%) or a table {every = s}", simulate, t, b, { speed = 60, record = "x" })
-  fails("simulate: option 'cover' must be \"road\", \"event\" or \"auto\" %(got last%)", simulate, t, b, { speed = 60, cover = "last" })
+  fails("simulate: option 'cover' must be 'auto', 'road' or 'event' %(got 'last'%)", simulate, t, b, { speed = 60, cover = "last" })
 end)
 
 test("a thinned record: every k-th sample, the statistics unchanged", function()
@@ -171,7 +171,7 @@ test("res:psd: a recorded column's spectrum in Hz, its integral the variance", f
   fails("result:psd: unknown column 'F2L'", res.psd, res, "F2L")
   fails("result:psd: unknown option 'segmnt' %(did you mean segment", res.psd, res, "F1", { segmnt = 1 })
   fails("result:psd: option 'segment' must be between 16 samples", res.psd, res, "F1", { segment = 1e9 })
-  fails("result:psd: option 'window' must be 'hann', 'hamming' or 'rect' %(got box%)", res.psd, res, "F1", { window = "box" })
+  fails("result:psd: option 'window' must be 'hann', 'hamming' or 'rect' %(got 'box'%)", res.psd, res, "F1", { window = "box" })
   fails("result:psd: nothing was recorded", function()
     local nr = simulate(q, sine_road(100, 3, 0.003), { speed = 36, record = false })
     return nr:psd("F1")
