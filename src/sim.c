@@ -482,11 +482,11 @@ int sim_begin(SimRun *s, const Vehicle *veh, const Road *r, const SimOptions *o,
     double warm = !isnan(o->warmup) ? o->warmup : cover == SIM_COVER_EVENT ? 0.0 : d5 / v + 2.0;
     if (!(warm >= 0.0) || !isfinite(warm)) return invalid(err, errlen, "warmup", ">= 0 s", warm);
     if (warm >= tend) {
-        /* the speed as the user gave it (km/h), not the core's m/s; and
-         * what to set */
-        snprintf(err, errlen, "the warm-up (%g s) is not shorter than the run (%g s = %g m at %g km/h)%s: "
+        /* the run in time and distance, not speed: a caller's unit of
+         * speed (km/h in Lua) is not the core's m/s; and what to set */
+        snprintf(err, errlen, "the warm-up (%g s) is not shorter than the run (%g s = %g m)%s: "
                  "set a shorter 'warmup', a longer 'duration' or 'distance' (or road)%s",
-                 warm, tend, tend * v, v * 3.6, isnan(o->warmup) ? " (the default warm-up: the rear-most tyre 2 s on the road)" : "",
+                 warm, tend, tend * v, isnan(o->warmup) ? " (the default warm-up: the rear-most tyre 2 s on the road)" : "",
                  cover == SIM_COVER_EVENT ? "" : ", or cover = \"event\" (from the start until every axle has "
                  "passed the road's end)");
         return SIM_EINVAL;

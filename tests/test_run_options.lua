@@ -46,7 +46,7 @@ test("an event road's default cover: every axle over the event and settled", fun
   -- chosen: cover = "event" on a random road, "road" on a bump
   local ev = simulate(t, rr, { speed = 72, record = false, cover = "event" })
   check(ev.warmup == 0 and ev.cover == "event", "cover = event")
-  fails("simulate: the warm%-up %(2%.87%d* s%) is not shorter than the run %(1%.83%d* s = 30%.5 m at 60 km/h%) "
+  fails("simulate: the warm%-up %(2%.87%d* s%) is not shorter than the run %(1%.83%d* s = 30%.5 m%) "
         .. "%(the default warm%-up: the rear%-most tyre 2 s on the road%): set a shorter 'warmup', a longer 'duration' "
         .. "or 'distance' %(or road%), or cover = \"event\"", simulate, t, b, { speed = 60, cover = "road" })
   fails("simulate: option 'record' must be a boolean %(got string%) or a table {every = s}", simulate, t, b, { speed = 60, record = "x" })

@@ -289,7 +289,7 @@ test("error messages", function()
     { "option 'record' must be a boolean %(got number%)", { speed = 50, record = 1 } },
     { "give option 'duration' or 'distance', not both", { speed = 50, duration = 3, distance = 30 } },
     { "simulate: the warm%-up %(100 s%) is not shorter than the run", { speed = 50, warmup = 100 } },
-    { "simulate: the warm%-up %([%d.]+ s%) is not shorter than the run %(2 s = 27.7778 m at 50 km/h%)", { speed = 50, duration = 2 } },
+    { "simulate: the warm%-up %([%d.]+ s%) is not shorter than the run %(2 s = 27.7778 m%) %(the default warm%-up", { speed = 50, duration = 2 } },
     { "option 'speed' must be > 0 km/h %(got %-?nan%)", { speed = 0 / 0 } },
   }
   for _, c in ipairs(cases) do fails(c[1], simulate, t, r, c[2]) end

@@ -394,7 +394,7 @@ TEST(errors)
         { "speed", &o.speed, NAN, "'speed' must be > 0" },
         { "dt", &o.dt, -1e-3, "'dt' must be > 0 s (got -0.001)" },
         { "out_dt", &o.out_dt, 0, "'out_dt' must be > 0" },
-        { "warmup", &o.warmup, 100, "warm-up (100 s) is not shorter than the run" },
+        { "warmup", &o.warmup, 100, "warm-up (100 s) is not shorter than the run (3 s = 60 m): " },
         { "warmup", &o.warmup, -1, "'warmup' must be >= 0" },
         { "duration", &o.duration, -2, "'duration' must be > 0" },
         { "dt", &o.dt, 1e-12, "'dt' must be larger: over 1e9 RK4 steps (got 1e-12)" },
