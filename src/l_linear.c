@@ -366,16 +366,8 @@ int vrsh_open_linear(lua_State *L)
     /* the methods join the truck's __methods (l_truck.c's __index finds them
      * there) and its completion list */
     luaL_getmetatable(L, "vrsh.truck");
-    lua_getfield(L, -1, "__methods");
-    luaL_setfuncs(L, truck_methods, 0);
+    vrsh_addnames(L, -1, NULL, 0, 0, truck_methods);
     lua_pop(L, 1);
-    lua_getfield(L, -1, "__complete");
-    lua_Integer n = (lua_Integer)lua_rawlen(L, -1);
-    for (const luaL_Reg *r = truck_methods; r->name; r++) {
-        lua_pushstring(L, r->name);
-        lua_rawseti(L, -2, ++n);
-    }
-    lua_pop(L, 2);
     luaL_newlib(L, spectral_lib);
     lua_setglobal(L, "spectral");
     return 0;

@@ -969,23 +969,9 @@ int vrsh_open_truck(lua_State *L)
 {
     luaL_newmetatable(L, TRUCK_MT);
     luaL_setfuncs(L, metameth, 0);
-    /* __complete: names for the session's tab completion (read with rawget) */
-    lua_createtable(L, truck_nparams + 8, 0);
-    int n = 0;
-    for (int i = 0; i < truck_nparams; i++) {
-        lua_pushstring(L, truck_params[i].name);
-        lua_rawseti(L, -2, ++n);
-    }
-    lua_pushliteral(L, "l5");
-    lua_rawseti(L, -2, ++n);
-    for (const luaL_Reg *m = meth; m->name; m++) {
-        lua_pushstring(L, m->name);
-        lua_rawseti(L, -2, ++n);
-    }
-    lua_setfield(L, -2, "__complete");
-    /* __methods: what completes after ':' and names the functions for help() */
-    luaL_newlib(L, meth);
-    lua_setfield(L, -2, "__methods");
+    static const char *const derived[] = { "l5" };
+    vrsh_addnames(L, -1, truck_params, sizeof truck_params[0], truck_nparams, NULL);
+    vrsh_addnames(L, -1, derived, sizeof derived[0], 1, meth);
     lua_pop(L, 1);
     luaL_newlib(L, truck_lib);
     lua_setglobal(L, "truck");

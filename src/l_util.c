@@ -150,3 +150,33 @@ int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const c
     if (m) luaL_error(L, "%s: option '%s' must be %s (got '%s'; did you mean '%s'?)", fn, key, lua_tostring(L, -1), v, m);
     return luaL_error(L, "%s: option '%s' must be %s (got '%s')", fn, key, lua_tostring(L, -1), v);
 }
+
+void vrsh_addnames(lua_State *L, int mt, const void *names, size_t stride, int n, const luaL_Reg meth[])
+{
+    mt = lua_absindex(L, mt);
+    if (lua_getfield(L, mt, "__complete") != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_createtable(L, n, 0);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, mt, "__complete");
+    }
+    lua_Integer k = (lua_Integer)lua_rawlen(L, -1);   /* stack: __complete */
+    for (int i = 0; i < n; i++) {
+        lua_pushstring(L, *(const char *const *)((const char *)names + (size_t)i * stride));
+        lua_rawseti(L, -2, ++k);
+    }
+    for (const luaL_Reg *m = meth; m && m->name; m++) {
+        lua_pushstring(L, m->name);
+        lua_rawseti(L, -2, ++k);
+    }
+    lua_pop(L, 1);
+    if (!meth) return;
+    if (lua_getfield(L, mt, "__methods") != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, mt, "__methods");
+    }
+    luaL_setfuncs(L, meth, 0);                    /* stack: __methods */
+    lua_pop(L, 1);
+}

@@ -89,6 +89,15 @@ int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const c
  * true or false (got number)" */
 int vrsh_optbool(lua_State *L, int t, const char *fn, const char *key, int def);
 
+/* addnames: what the session completes on an object and help() names.  To
+ * the metatable at mt it adds n names to __complete (the first member, a
+ * const char *, of each of n records stride bytes apart: a plain array of
+ * names or a table like truck_params) and then meth's names, and meth's
+ * functions to __methods (what completes after ':'); each list is created
+ * when absent, so another binding can add its methods later.  meth may be
+ * NULL. */
+void vrsh_addnames(lua_State *L, int mt, const void *names, size_t stride, int n, const luaL_Reg meth[]);
+
 /* l_libs.c: standard libraries, the openers above, the embedded-module
  * searcher (require "vrsh.X" finds lua/X.lua) and lua/init.lua. */
 int vrsh_openlibs(lua_State *L);
