@@ -545,14 +545,70 @@ static const luaL_Reg meth[] = {
     { "csv", r_csv }, { "series", r_series }, { "columns", r_columns }, { "psd", r_psd }, { NULL, NULL }
 };
 
-static const char *const fields[] = {
-    "wheels", "axles", "suspension", "speed", "duration", "distance", "warmup", "samples",
-    "t_first", "t_last", "method", "dt", "rtol", "atol", "out_dt", "steps", "rhs_calls", "recorded",
-    "record_bytes", "record_every", "cover", "points", "truck", "road", NULL
-};
-enum { NFIELDS = sizeof fields / sizeof fields[0] - 1, NMETH = sizeof meth / sizeof meth[0] - 1 };
+static void push_record_bytes(lua_State *L, const SimResult *res)
+{
+    lua_pushinteger(L, (lua_Integer)record_bytes(res));
+}
 
-/* res.k: methods, then fields; tables are built once and kept in the user value */
+static void push_record_every(lua_State *L, const SimResult *res)
+{
+    if (res->rec.n == 0) lua_pushnil(L);
+    else lua_pushnumber(L, res->out_dt * (double)res->rec_stride);
+}
+
+/* The fields of a result: r_index reads them, the session completes them,
+ * an unknown name is matched against them.  The tables are built once and
+ * kept in the user value, the scalars read anew. */
+enum {
+    RF_NUM,      /* a double */
+    RF_KMH,      /* a double in m/s, read in km/h */
+    RF_TOL,      /* a double, nil for rk4 (a fixed step has no tolerance) */
+    RF_SIZE,     /* a size_t */
+    RF_LONG,     /* a long */
+    RF_NAME,     /* an int, read as names[i] */
+    RF_FN,       /* pushed by push */
+    RF_TABLE,    /* built by push, then kept */
+    RF_KEPT      /* in the user value from the start (a flat run's road: nil) */
+};
+typedef struct ResultField {
+    const char *name;
+    int type;
+    size_t offset;                                 /* offsetof(SimResult, ...) */
+    void (*push)(lua_State *L, const SimResult *res);
+    const char *const *names;
+} ResultField;
+
+#define F(type, member) type, offsetof(SimResult, member), NULL, NULL
+static const ResultField fields[] = {
+    { "wheels", RF_TABLE, 0, push_wheels, NULL },
+    { "axles", RF_TABLE, 0, push_axles, NULL },
+    { "suspension", RF_TABLE, 0, push_suspension, NULL },
+    { "speed", F(RF_KMH, speed) },
+    { "duration", F(RF_NUM, duration) },
+    { "distance", F(RF_NUM, distance) },
+    { "warmup", F(RF_NUM, warmup) },
+    { "samples", F(RF_SIZE, samples) },
+    { "t_first", F(RF_NUM, t_first) },
+    { "t_last", F(RF_NUM, t_last) },
+    { "method", RF_NAME, offsetof(SimResult, method), NULL, sim_method_names },
+    { "dt", F(RF_NUM, dt) },
+    { "rtol", F(RF_TOL, rtol) },
+    { "atol", F(RF_TOL, atol) },
+    { "out_dt", F(RF_NUM, out_dt) },
+    { "steps", F(RF_LONG, steps) },
+    { "rhs_calls", F(RF_LONG, nrhs) },
+    { "recorded", F(RF_SIZE, rec.n) },
+    { "record_bytes", RF_FN, 0, push_record_bytes, NULL },
+    { "record_every", RF_FN, 0, push_record_every, NULL },
+    { "cover", RF_NAME, offsetof(SimResult, cover), NULL, sim_cover_names },
+    { "points", RF_TABLE, 0, push_points, NULL },
+    { "truck", RF_KEPT, 0, NULL, NULL },
+    { "road", RF_KEPT, 0, NULL, NULL },
+};
+#undef F
+enum { NFIELDS = sizeof fields / sizeof fields[0], NMETH = sizeof meth / sizeof meth[0] - 1 };
+
+/* res.k: methods, then fields */
 static int r_index(lua_State *L)
 {
     LResult *u = checkresult(L, 1);
@@ -563,45 +619,35 @@ static int r_index(lua_State *L)
     lua_getiuservalue(L, 1, 1);                   /* stack: res, k, cache */
     if (lua_getfield(L, 3, k) != LUA_TNIL) return 1;
     lua_pop(L, 1);
-    if (strcmp(k, "wheels") == 0) push_wheels(L, res);
-    else if (strcmp(k, "axles") == 0) push_axles(L, res);
-    else if (strcmp(k, "suspension") == 0) push_suspension(L, res);
-    else if (strcmp(k, "points") == 0) push_points(L, res);
-    else {
-        if (strcmp(k, "speed") == 0) lua_pushnumber(L, res->speed * 3.6);
-        else if (strcmp(k, "duration") == 0) lua_pushnumber(L, res->duration);
-        else if (strcmp(k, "distance") == 0) lua_pushnumber(L, res->distance);
-        else if (strcmp(k, "warmup") == 0) lua_pushnumber(L, res->warmup);
-        else if (strcmp(k, "samples") == 0) lua_pushinteger(L, (lua_Integer)res->samples);
-        else if (strcmp(k, "t_first") == 0) lua_pushnumber(L, res->t_first);
-        else if (strcmp(k, "t_last") == 0) lua_pushnumber(L, res->t_last);
-        else if (strcmp(k, "method") == 0) lua_pushstring(L, sim_method_names[res->method]);
-        else if (strcmp(k, "dt") == 0) lua_pushnumber(L, res->dt);
-        else if (strcmp(k, "rtol") == 0 || strcmp(k, "atol") == 0) {
-            if (res->method == SIM_RK4) lua_pushnil(L);   /* a fixed step has no tolerance */
-            else lua_pushnumber(L, k[0] == 'r' ? res->rtol : res->atol);
-        }
-        else if (strcmp(k, "out_dt") == 0) lua_pushnumber(L, res->out_dt);
-        else if (strcmp(k, "steps") == 0) lua_pushinteger(L, res->steps);
-        else if (strcmp(k, "rhs_calls") == 0) lua_pushinteger(L, res->nrhs);
-        else if (strcmp(k, "recorded") == 0) lua_pushinteger(L, (lua_Integer)res->rec.n);
-        else if (strcmp(k, "record_bytes") == 0) lua_pushinteger(L, (lua_Integer)record_bytes(res));
-        else if (strcmp(k, "record_every") == 0) {
-            if (res->rec.n == 0) lua_pushnil(L);
-            else lua_pushnumber(L, res->out_dt * (double)res->rec_stride);
-        }
-        else if (strcmp(k, "cover") == 0) lua_pushstring(L, sim_cover_names[res->cover]);
-        else {
-            char near[120];
-            if (names_closest(k, fields, sizeof fields[0], NFIELDS, 3, near, sizeof near) ||
-                names_closest(k, meth, sizeof meth[0], NMETH, 3, near, sizeof near))
-                return luaL_error(L, "result: unknown field '%s' (did you mean %s?)", k, near);
-            return luaL_error(L, "result: unknown field '%s'", k);
-        }
-        return 1;                                 /* scalars are not cached */
+    const ResultField *f = NULL;
+    for (int i = 0; i < NFIELDS && !f; i++)
+        if (strcmp(fields[i].name, k) == 0) f = &fields[i];
+    if (!f) {
+        char near[120];
+        if (names_closest(k, fields, sizeof fields[0], NFIELDS, 3, near, sizeof near) ||
+            names_closest(k, meth, sizeof meth[0], NMETH, 3, near, sizeof near))
+            return luaL_error(L, "result: unknown field '%s' (did you mean %s?)", k, near);
+        return luaL_error(L, "result: unknown field '%s'", k);
     }
-    lua_pushvalue(L, -1);
-    lua_setfield(L, 3, k);
+    const char *p = (const char *)res + f->offset;
+    switch (f->type) {
+    case RF_NUM: lua_pushnumber(L, *(const double *)p); break;
+    case RF_KMH: lua_pushnumber(L, *(const double *)p * 3.6); break;
+    case RF_TOL:
+        if (res->method == SIM_RK4) lua_pushnil(L);
+        else lua_pushnumber(L, *(const double *)p);
+        break;
+    case RF_SIZE: lua_pushinteger(L, (lua_Integer)*(const size_t *)p); break;
+    case RF_LONG: lua_pushinteger(L, (lua_Integer)*(const long *)p); break;
+    case RF_NAME: lua_pushstring(L, f->names[*(const int *)p]); break;
+    case RF_FN: f->push(L, res); break;
+    case RF_TABLE:
+        f->push(L, res);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, 3, k);
+        break;
+    default: lua_pushnil(L); break;               /* RF_KEPT: not in the user value */
+    }
     return 1;
 }
 
@@ -883,14 +929,7 @@ int vrsh_open_sim(lua_State *L)
 {
     luaL_newmetatable(L, RESULT_MT);
     luaL_setfuncs(L, metameth, 0);
-    lua_createtable(L, NFIELDS + NMETH, 0);       /* __complete: fields and methods */
-    int n = 0;
-    for (int i = 0; fields[i]; i++) { lua_pushstring(L, fields[i]); lua_rawseti(L, -2, ++n); }
-    for (const luaL_Reg *m = meth; m->name; m++) { lua_pushstring(L, m->name); lua_rawseti(L, -2, ++n); }
-    lua_setfield(L, -2, "__complete");
-    /* __methods: what completes after ':' and names the functions for help() */
-    luaL_newlib(L, meth);
-    lua_setfield(L, -2, "__methods");
+    vrsh_addnames(L, -1, fields, sizeof fields[0], NFIELDS, meth);
     lua_pop(L, 1);
     lua_pushcfunction(L, l_simulate);
     lua_setglobal(L, "simulate");

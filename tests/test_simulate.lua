@@ -72,6 +72,8 @@ test("result shapes", function()
   check(res.rtol == nil and res.atol == nil, "rk4 has no tolerances: rtol %s", tostring(res.rtol))
   local ad = simulate(truck.new(), nil, { speed = 54, duration = 3, method = "rkck", rtol = 1e-5, atol = 1e-8, record = false })
   check(ad.rtol == 1e-5 and ad.atol == 1e-8 and ad.method == "rkck", "adaptive tolerances %s %s", tostring(ad.rtol), tostring(ad.atol))
+  check(ad.road == nil and ad.truck.KT1 == 8.9665e5 and ad.cover == "road" and ad.record_every == nil and ad.recorded == 0,
+    "a flat run: road nil, cover %s", ad.cover)
   check(res.samples == math.floor(res.duration * 1000 + 1e-6) - math.ceil(res.warmup * 1000 - 1e-6) + 1,
     "samples %d", res.samples)
   -- the statistics are those of the record
