@@ -44,12 +44,6 @@ static double *optlist(lua_State *L, int t, const char *fn, const char *key, dou
     return v;
 }
 
-static void setnum(lua_State *L, const char *k, double v)
-{
-    lua_pushnumber(L, v);
-    lua_setfield(L, -2, k);
-}
-
 /* ---- t:modes ------------------------------------------------------------- */
 
 static const char *const kind_word[3] = { "bounce", "pitch", "roll" };
@@ -70,9 +64,9 @@ static int t_modes(lua_State *L)
     lua_createtable(L, v->ndof, 0);
     for (int k = 0; k < v->ndof; k++) {
         lua_createtable(L, 0, 8);
-        setnum(L, "f", m[k].f);
-        setnum(L, "fd", m[k].fd);
-        setnum(L, "zeta", m[k].zeta);
+        vrsh_setnum(L, "f", m[k].f);
+        vrsh_setnum(L, "fd", m[k].fd);
+        vrsh_setnum(L, "zeta", m[k].zeta);
         lua_pushboolean(L, m[k].overdamped); lua_setfield(L, -2, "overdamped");
         if (m[k].overdamped) {
             lua_createtable(L, 2, 0);
@@ -145,12 +139,11 @@ static int t_frf(lua_State *L)
     if (linear_frf(v, fr, kmh / 3.6, nf, f, HL, HR, err, sizeof err) != 0) return luaL_error(L, "%s: %s", fn, err);
     int nout = out == 0 ? v->ntyre : v->naxle;
     lua_createtable(L, 0, 7);
-    setnum(L, "speed", kmh);
+    vrsh_setnum(L, "speed", kmh);
     lua_pushstring(L, inputs[in]); lua_setfield(L, -2, "input");
     lua_pushstring(L, outputs[out]); lua_setfield(L, -2, "output");
     lua_pushstring(L, friction_names[fr]); lua_setfield(L, -2, "friction");
-    lua_createtable(L, (int)nf, 0);
-    for (size_t j = 0; j < nf; j++) { lua_pushnumber(L, f[j]); lua_rawseti(L, -2, (lua_Integer)j + 1); }
+    vrsh_pusharray(L, f, nf);
     lua_setfield(L, -2, "f");
     lua_createtable(L, nout, 0);
     for (int o = 0; o < nout; o++) {
@@ -280,13 +273,13 @@ static void road_spectra(lua_State *L, int idx, int o, const char *fn, LinRoad *
 static void push_stats(lua_State *L, double Fs, double sd)
 {
     double dlc = sd / Fs;
-    setnum(L, "Fs", Fs);
-    setnum(L, "sd", sd);
-    setnum(L, "dlc", dlc);
-    setnum(L, "kdmax", 1.0 + 1.64 * dlc);
-    setnum(L, "nu", 1.0 + 6.0 * dlc * dlc + 3.0 * dlc * dlc * dlc * dlc);
-    setnum(L, "kd_p05", 1.0 - 1.6448536269514722 * dlc);     /* a Gaussian force */
-    setnum(L, "kd_p95", 1.0 + 1.6448536269514722 * dlc);
+    vrsh_setnum(L, "Fs", Fs);
+    vrsh_setnum(L, "sd", sd);
+    vrsh_setnum(L, "dlc", dlc);
+    vrsh_setnum(L, "kdmax", 1.0 + 1.64 * dlc);
+    vrsh_setnum(L, "nu", 1.0 + 6.0 * dlc * dlc + 3.0 * dlc * dlc * dlc * dlc);
+    vrsh_setnum(L, "kd_p05", 1.0 - 1.6448536269514722 * dlc);     /* a Gaussian force */
+    vrsh_setnum(L, "kd_p95", 1.0 + 1.6448536269514722 * dlc);
 }
 
 /* spectral.dlc(t, road, {speed = | speeds =, tracks =, friction =, ...}) */
@@ -328,7 +321,7 @@ static int l_spectral_dlc(lua_State *L)
         if (linear_spectral(v, fr, speeds[s] / 3.6, &lr, sdw, sda, err, sizeof err) != 0)
             return luaL_error(L, "%s: %s", fn, err);
         lua_createtable(L, 0, 8);
-        setnum(L, "speed", speeds[s]);
+        vrsh_setnum(L, "speed", speeds[s]);
         lua_pushliteral(L, "spectral"); lua_setfield(L, -2, "method");
         lua_pushstring(L, friction_names[fr]); lua_setfield(L, -2, "friction");
         lua_pushstring(L, tr); lua_setfield(L, -2, "tracks");

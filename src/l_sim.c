@@ -428,23 +428,17 @@ static const char *const axle_cols[] = { "name", "axle", "Fs", "dlc", "kdmin", "
     "nu", "kd_p05", "kd_p95", "liftoff", NULL };
 static const char *const susp_cols[] = { "name", "group", "side", "link", "fd", "bumpstop", "max_compression", NULL };
 
-static void setnum(lua_State *L, const char *k, double v)
-{
-    lua_pushnumber(L, v);
-    lua_setfield(L, -2, k);
-}
-
 static void push_force_stats(lua_State *L, const ForceStats *s)
 {
-    setnum(L, "Fs", s->Fs);
-    setnum(L, "dlc", s->dlc);
-    setnum(L, "kdmin", s->kdmin);
-    setnum(L, "kdmax", s->kdmax);
-    setnum(L, "kdmax_peak", s->kdmax_peak);
-    setnum(L, "nu", s->nu);
-    setnum(L, "kd_p05", s->kd_p05);
-    setnum(L, "kd_p95", s->kd_p95);
-    setnum(L, "liftoff", s->liftoff);
+    vrsh_setnum(L, "Fs", s->Fs);
+    vrsh_setnum(L, "dlc", s->dlc);
+    vrsh_setnum(L, "kdmin", s->kdmin);
+    vrsh_setnum(L, "kdmax", s->kdmax);
+    vrsh_setnum(L, "kdmax_peak", s->kdmax_peak);
+    vrsh_setnum(L, "nu", s->nu);
+    vrsh_setnum(L, "kd_p05", s->kd_p05);
+    vrsh_setnum(L, "kd_p95", s->kd_p95);
+    vrsh_setnum(L, "liftoff", s->liftoff);
 }
 
 static void push_wheels(lua_State *L, const SimResult *res)
@@ -501,9 +495,9 @@ static void push_suspension(lua_State *L, const SimResult *res)
         lua_pushinteger(L, group); lua_setfield(L, -2, "group");
         lua_pushstring(L, l->y > 0 ? "L" : l->y < 0 ? "R" : "C"); lua_setfield(L, -2, "side");
         lua_pushinteger(L, e + 1); lua_setfield(L, -2, "link");
-        setnum(L, "fd", res->susp[k].fd);
-        setnum(L, "bumpstop", res->susp[k].bumpstop);
-        setnum(L, "max_compression", res->susp[k].max_compression);
+        vrsh_setnum(L, "fd", res->susp[k].fd);
+        vrsh_setnum(L, "bumpstop", res->susp[k].bumpstop);
+        vrsh_setnum(L, "max_compression", res->susp[k].max_compression);
         snprintf(path, sizeof path, "res.suspension[%d]", k + 1);
         make_readonly(L, path, NULL);
         lua_rawseti(L, -2, k + 1);
@@ -524,12 +518,12 @@ static void push_points(lua_State *L, const SimResult *res)
         lua_createtable(L, 0, 8);
         lua_pushstring(L, pt->name); lua_setfield(L, -2, "name");
         lua_pushstring(L, pt->body); lua_setfield(L, -2, "body");
-        setnum(L, "x", pt->x);
-        setnum(L, "y", pt->y);
-        setnum(L, "rms", ps->rms);
-        setnum(L, "aw", ps->aw);
-        setnum(L, "peak", ps->peak);
-        setnum(L, "vdv", ps->vdv);
+        vrsh_setnum(L, "x", pt->x);
+        vrsh_setnum(L, "y", pt->y);
+        vrsh_setnum(L, "rms", ps->rms);
+        vrsh_setnum(L, "aw", ps->aw);
+        vrsh_setnum(L, "peak", ps->peak);
+        vrsh_setnum(L, "vdv", ps->vdv);
         snprintf(path, sizeof path, "res.points[%d]", p + 1);
         make_readonly(L, path, NULL);
         lua_rawseti(L, -2, p + 1);
@@ -854,11 +848,10 @@ static int r_psd(lua_State *L)
         return luaL_error(L, "result:psd: %s", err);
     }
     lua_createtable(L, 0, 5);
-    lua_createtable(L, (int)m, 0);
-    for (size_t k = 0; k < m; k++) { lua_pushnumber(L, f[k]); lua_rawseti(L, -2, (lua_Integer)k + 1); }
+    vrsh_pusharray(L, f, m);
     lua_setfield(L, -2, "f");
-    lua_createtable(L, (int)m, 0);
-    for (size_t k = 0; k < m; k++) { lua_pushnumber(L, G[k] * scale * scale); lua_rawseti(L, -2, (lua_Integer)k + 1); }
+    for (size_t k = 0; k < m; k++) G[k] *= scale * scale;
+    vrsh_pusharray(L, G, m);
     lua_setfield(L, -2, "G");
     free(f); free(G); free(G2);
     lua_pushstring(L, name);

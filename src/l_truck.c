@@ -271,12 +271,6 @@ static void read_desc(lua_State *L, int idx, VehDesc *d, const char *fn)
     lua_pop(L, 1);
 }
 
-static void setnum(lua_State *L, const char *k, double v)
-{
-    lua_pushnumber(L, v);
-    lua_setfield(L, -2, k);
-}
-
 static void setstr(lua_State *L, const char *k, const char *v)
 {
     lua_pushstring(L, v);
@@ -288,17 +282,17 @@ static void push_desc(lua_State *L, const VehDesc *d)
 {
     lua_createtable(L, 0, 6);
     if (d->name[0]) setstr(L, "name", d->name);
-    setnum(L, "g", d->g);
-    setnum(L, "vmu", d->vmu);
+    vrsh_setnum(L, "g", d->g);
+    vrsh_setnum(L, "vmu", d->vmu);
     lua_createtable(L, d->nbody, 0);
     for (int i = 0; i < d->nbody; i++) {
         const VehBody *b = &d->body[i];
         lua_createtable(L, 0, 5);
         setstr(L, "name", b->name);
-        setnum(L, "mass", b->mass);
-        if (!isnan(b->Iy)) setnum(L, "Iy", b->Iy);
-        if (!isnan(b->Ix)) setnum(L, "Ix", b->Ix);
-        setnum(L, "x", b->x);
+        vrsh_setnum(L, "mass", b->mass);
+        if (!isnan(b->Iy)) vrsh_setnum(L, "Iy", b->Iy);
+        if (!isnan(b->Ix)) vrsh_setnum(L, "Ix", b->Ix);
+        vrsh_setnum(L, "x", b->x);
         lua_rawseti(L, -2, i + 1);
     }
     lua_setfield(L, -2, "bodies");
@@ -309,15 +303,15 @@ static void push_desc(lua_State *L, const VehDesc *d)
         setstr(L, "name", l->name);
         setstr(L, "upper", l->upper);
         setstr(L, "lower", l->lower);
-        setnum(L, "x", l->x);
-        setnum(L, "y", l->y);
-        setnum(L, "k", l->k);
-        setnum(L, "c", l->c);
-        if (!isnan(l->mu)) setnum(L, "mu", l->mu);
-        if (!isnan(l->friction)) setnum(L, "friction", l->friction);
-        if (!isnan(l->vmu)) setnum(L, "vmu", l->vmu);
-        setnum(L, "kbs", l->kbs);
-        if (!isnan(l->fd)) setnum(L, "fd", l->fd);
+        vrsh_setnum(L, "x", l->x);
+        vrsh_setnum(L, "y", l->y);
+        vrsh_setnum(L, "k", l->k);
+        vrsh_setnum(L, "c", l->c);
+        if (!isnan(l->mu)) vrsh_setnum(L, "mu", l->mu);
+        if (!isnan(l->friction)) vrsh_setnum(L, "friction", l->friction);
+        if (!isnan(l->vmu)) vrsh_setnum(L, "vmu", l->vmu);
+        vrsh_setnum(L, "kbs", l->kbs);
+        if (!isnan(l->fd)) vrsh_setnum(L, "fd", l->fd);
         lua_rawseti(L, -2, i + 1);
     }
     lua_setfield(L, -2, "links");
@@ -327,11 +321,11 @@ static void push_desc(lua_State *L, const VehDesc *d)
         lua_createtable(L, 0, 9);
         setstr(L, "name", t->name);
         setstr(L, "body", t->body);
-        setnum(L, "x", t->x);
-        setnum(L, "y", t->y);
-        setnum(L, "k", t->k);
-        setnum(L, "c", t->c);
-        setnum(L, "footprint", t->footprint);
+        vrsh_setnum(L, "x", t->x);
+        vrsh_setnum(L, "y", t->y);
+        vrsh_setnum(L, "k", t->k);
+        vrsh_setnum(L, "c", t->c);
+        vrsh_setnum(L, "footprint", t->footprint);
         setstr(L, "track", t->track == 0 ? "left" : "right");
         lua_pushinteger(L, t->axle);
         lua_setfield(L, -2, "axle");
@@ -724,12 +718,6 @@ static int t_scale(lua_State *L)
     return 1;
 }
 
-static void setnums(lua_State *L, const double *v, int n, double f)
-{
-    lua_createtable(L, n, 0);
-    for (int i = 0; i < n; i++) { lua_pushnumber(L, f * v[i]); lua_rawseti(L, -2, i + 1); }
-}
-
 /* t:static() -> { tyres = {{name, axle, force}}, links = {{name, force}}, wheels, axles, total }
  * (the paper's truck also suspension = {S1, S2, S3} and kingpin) */
 static int t_static(lua_State *L)
@@ -737,17 +725,17 @@ static int t_static(lua_State *L)
     LTruck *t = checktruck(L, 1);
     const Vehicle *v = t->veh;
     lua_createtable(L, 0, 7);
-    setnums(L, v->tFS, v->ntyre, 1.0); lua_setfield(L, -2, "wheels");
-    setnums(L, v->axle_FS, v->naxle, 1.0); lua_setfield(L, -2, "axles");
+    vrsh_pusharray(L, v->tFS, (size_t)v->ntyre); lua_setfield(L, -2, "wheels");
+    vrsh_pusharray(L, v->axle_FS, (size_t)v->naxle); lua_setfield(L, -2, "axles");
     double total = 0.0;
     for (int i = 0; i < v->ntyre; i++) total += v->tFS[i];
-    setnum(L, "total", total);
+    vrsh_setnum(L, "total", total);
     lua_createtable(L, v->ntyre, 0);
     for (int i = 0; i < v->ntyre; i++) {
         lua_createtable(L, 0, 3);
         setstr(L, "name", v->desc.tyre[i].name);
         lua_pushinteger(L, v->taxle[i] + 1); lua_setfield(L, -2, "axle");
-        setnum(L, "force", v->tFS[i]);
+        vrsh_setnum(L, "force", v->tFS[i]);
         lua_rawseti(L, -2, i + 1);
     }
     lua_setfield(L, -2, "tyres");
@@ -755,7 +743,7 @@ static int t_static(lua_State *L)
     for (int i = 0; i < v->nlink; i++) {
         lua_createtable(L, 0, 2);
         setstr(L, "name", v->desc.link[i].name);
-        setnum(L, "force", v->S[i]);
+        vrsh_setnum(L, "force", v->S[i]);
         lua_rawseti(L, -2, i + 1);
     }
     lua_setfield(L, -2, "links");
@@ -763,8 +751,8 @@ static int t_static(lua_State *L)
         TruckStatic s;
         char msg[200];
         if (truck_static(&t->p, &s, msg, sizeof msg) != 0) return luaL_error(L, "truck:static: %s", msg);
-        setnums(L, s.S, 3, 1.0); lua_setfield(L, -2, "suspension");
-        setnum(L, "kingpin", s.Pk);
+        vrsh_pusharray(L, s.S, (size_t)3); lua_setfield(L, -2, "suspension");
+        vrsh_setnum(L, "kingpin", s.Pk);
     }
     return 1;
 }
@@ -776,7 +764,7 @@ static int t_distances(lua_State *L)
     double d[VEH_MAXTYRE];
     for (int a = 0; a < v->naxle; a++) d[a] = INFINITY;
     for (int i = 0; i < v->ntyre; i++) d[v->taxle[i]] = fmin(d[v->taxle[i]], v->toff[i]);
-    setnums(L, d, v->naxle, 1.0);
+    vrsh_pusharray(L, d, (size_t)v->naxle);
     return 1;
 }
 

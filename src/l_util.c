@@ -36,6 +36,21 @@ const char *vrsh_closest(const char *s, const char *const names[])
     return NULL;
 }
 
+void vrsh_setnum(lua_State *L, const char *k, double v)
+{
+    lua_pushnumber(L, v);
+    lua_setfield(L, -2, k);
+}
+
+void vrsh_pusharray(lua_State *L, const double *v, size_t n)
+{
+    lua_createtable(L, (int)n, 0);
+    for (size_t i = 0; i < n; i++) {
+        lua_pushnumber(L, v[i]);
+        lua_rawseti(L, -2, (lua_Integer)i + 1);
+    }
+}
+
 int vrsh_optfield(lua_State *L, int idx, const char *key)
 {
     idx = lua_absindex(L, idx);

@@ -62,6 +62,10 @@ void vrsh_pushvrsh(lua_State *L);
 const char *vrsh_fmtnum(char *buf, size_t len, double v);
 const char *vrsh_closest(const char *s, const char *const names[]);
 void vrsh_checkopts(lua_State *L, int idx, const char *fn, const char *const names[], int style);
+/* setnum sets field k of the table on the stack top to v; pusharray pushes
+ * v[0..n-1] as an array */
+void vrsh_setnum(lua_State *L, const char *k, double v);
+void vrsh_pusharray(lua_State *L, const double *v, size_t n);
 /* optfield pushes t[key] of the option table at idx, raw (like checkopts'
  * lua_next: an option is what the table holds, and reading it runs no
  * __index that could free a road being worked on); returns its type */
