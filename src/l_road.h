@@ -1,6 +1,6 @@
-/* l_road.h — what the road bindings share (l_road.c: constructors and
- * analysis; l_road_io.c: road.load and r:save).  Not part of vrsh.h: only
- * these two files see it. */
+/* l_road.h — what the road bindings share (l_road.c: the userdata and the
+ * constructors; l_road_analysis.c: the analysis methods; l_road_io.c:
+ * road.load and r:save).  Not part of vrsh.h: only these files see it. */
 #ifndef VRSH_L_ROAD_H
 #define VRSH_L_ROAD_H
 #include "vrsh.h"
@@ -12,10 +12,9 @@ struct Road;
  * error meanwhile leaks nothing) */
 struct Road **vrsh_road_slot(lua_State *L);
 
-/* string option t[key] from a NULL-terminated list, def when absent; its
- * index, or a Lua error listing the allowed values (with "did you mean") */
-int vrsh_road_choice(lua_State *L, int t, const char *fn, const char *key, const char *def,
-                     const char *const list[]);
+/* r:psd, r:coherence, r:classify, r:iri, r:stats (l_road_analysis.c),
+ * methods of the road beside l_road.c's own */
+extern const luaL_Reg vrsh_road_analysis[];
 
 int vrsh_road_load(lua_State *L);   /* road.load(path [, opts]) */
 int vrsh_road_save(lua_State *L);   /* r:save(path [, opts]) */

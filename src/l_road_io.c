@@ -165,9 +165,9 @@ int vrsh_road_save(lua_State *L)
     int fmt = -1, kind = -1;
     if (!lua_isnoneornil(L, 3)) {
         vrsh_checkopts(L, 3, fn, names, VRSH_OPTS_ONE);
-        if (vrsh_optfield(L, 3, "format") != LUA_TNIL) { lua_pop(L, 1); fmt = vrsh_road_choice(L, 3, fn, "format", "csv", formats); }
+        if (vrsh_optfield(L, 3, "format") != LUA_TNIL) { lua_pop(L, 1); fmt = vrsh_optchoice(L, 3, fn, "format", "csv", formats); }
         else lua_pop(L, 1);
-        if (vrsh_optfield(L, 3, "crg") != LUA_TNIL) { lua_pop(L, 1); kind = vrsh_road_choice(L, 3, fn, "crg", "KRBI", kinds); }
+        if (vrsh_optfield(L, 3, "crg") != LUA_TNIL) { lua_pop(L, 1); kind = vrsh_optchoice(L, 3, fn, "crg", "KRBI", kinds); }
         else lua_pop(L, 1);
         if (kind >= 0 && fmt >= 0 && fmt != 2)
             luaL_error(L, "%s: option 'crg' (the CRG data format) needs format = 'crg' (got '%s')", fn, formats[fmt]);
