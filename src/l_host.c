@@ -200,29 +200,16 @@ static int l_page(lua_State *L)
     return 0;
 }
 
+static const luaL_Reg host_funcs[] = {
+    { "embedded", l_embedded }, { "terminal", l_terminal }, { "page", l_page }, { "clock", l_clock },
+    { "cores", l_cores }, { "interrupted", l_interrupted }, { "rank", l_rank }, { "closest", l_closest },
+    { "names_distance", l_names_distance }, { "size", l_size }, { NULL, NULL }
+};
+
 int vrsh_open_host(lua_State *L)
 {
     vrsh_pushvrsh(L);
-    lua_pushcfunction(L, l_embedded);
-    lua_setfield(L, -2, "embedded");
-    lua_pushcfunction(L, l_terminal);
-    lua_setfield(L, -2, "terminal");
-    lua_pushcfunction(L, l_page);
-    lua_setfield(L, -2, "page");
-    lua_pushcfunction(L, l_clock);
-    lua_setfield(L, -2, "clock");
-    lua_pushcfunction(L, l_cores);
-    lua_setfield(L, -2, "cores");
-    lua_pushcfunction(L, l_interrupted);
-    lua_setfield(L, -2, "interrupted");
-    lua_pushcfunction(L, l_rank);
-    lua_setfield(L, -2, "rank");
-    lua_pushcfunction(L, l_closest);
-    lua_setfield(L, -2, "closest");
-    lua_pushcfunction(L, l_names_distance);
-    lua_setfield(L, -2, "names_distance");
-    lua_pushcfunction(L, l_size);
-    lua_setfield(L, -2, "size");
+    luaL_setfuncs(L, host_funcs, 0);
     lua_pop(L, 1);
     return 0;
 }

@@ -397,16 +397,14 @@ static int ro_pairs(lua_State *L)
  * in messages ("res.axles[2]"), columns (or NULL) is its display order */
 static void make_readonly(lua_State *L, const char *path, const char *const *columns)
 {
+    static const luaL_Reg ro_meta[] = {
+        { "__newindex", ro_newindex }, { "__len", ro_len }, { "__pairs", ro_pairs }, { NULL, NULL }
+    };
     lua_newtable(L);                              /* stack: data, proxy */
     lua_createtable(L, 0, 8);                     /* stack: data, proxy, mt */
     lua_pushvalue(L, -3);
     lua_setfield(L, -2, "__index");
-    lua_pushcfunction(L, ro_newindex);
-    lua_setfield(L, -2, "__newindex");
-    lua_pushcfunction(L, ro_len);
-    lua_setfield(L, -2, "__len");
-    lua_pushcfunction(L, ro_pairs);
-    lua_setfield(L, -2, "__pairs");
+    luaL_setfuncs(L, ro_meta, 0);
     lua_pushboolean(L, 1);
     lua_setfield(L, -2, "__readonly");
     lua_pushstring(L, path);
@@ -428,107 +426,120 @@ static const char *const axle_cols[] = { "name", "axle", "Fs", "dlc", "kdmin", "
     "nu", "kd_p05", "kd_p95", "liftoff", NULL };
 static const char *const susp_cols[] = { "name", "group", "side", "link", "fd", "bumpstop", "max_compression", NULL };
 
-static void push_force_stats(lua_State *L, const ForceStats *s)
+/* the numbers of the statistics, named as in the result's tables */
+typedef struct StatField { const char *name; size_t offset; } StatField;
+#define S(T, m) { #m, offsetof(T, m) }
+static const StatField force_stats[] = {
+    S(ForceStats, Fs), S(ForceStats, dlc), S(ForceStats, kdmin), S(ForceStats, kdmax), S(ForceStats, kdmax_peak),
+    S(ForceStats, nu), S(ForceStats, kd_p05), S(ForceStats, kd_p95), S(ForceStats, liftoff), { NULL, 0 }
+};
+static const StatField susp_stats[] = {
+    S(SuspStats, fd), S(SuspStats, bumpstop), S(SuspStats, max_compression), { NULL, 0 }
+};
+static const StatField point_place[] = { S(SimPoint, x), S(SimPoint, y), { NULL, 0 } };
+static const StatField point_stats[] = {
+    S(PointStats, rms), S(PointStats, aw), S(PointStats, peak), S(PointStats, vdv), { NULL, 0 }
+};
+#undef S
+
+/* the fields f of the struct at s into the table on the top */
+static void set_stats(lua_State *L, const void *s, const StatField *f)
 {
-    vrsh_setnum(L, "Fs", s->Fs);
-    vrsh_setnum(L, "dlc", s->dlc);
-    vrsh_setnum(L, "kdmin", s->kdmin);
-    vrsh_setnum(L, "kdmax", s->kdmax);
-    vrsh_setnum(L, "kdmax_peak", s->kdmax_peak);
-    vrsh_setnum(L, "nu", s->nu);
-    vrsh_setnum(L, "kd_p05", s->kd_p05);
-    vrsh_setnum(L, "kd_p95", s->kd_p95);
-    vrsh_setnum(L, "liftoff", s->liftoff);
+    for (; f->name; f++) vrsh_setnum(L, f->name, *(const double *)((const char *)s + f->offset));
+}
+
+/* a read-only list of n read-only records, path[1] .. path[n] in messages:
+ * entry sets the fields of record i (from 0) in the table on the top */
+typedef void (*EntryFn)(lua_State *L, const SimResult *res, int i, void *ctx);
+static void push_list(lua_State *L, const SimResult *res, const char *path, int n, const char *const *columns,
+                      EntryFn entry, void *ctx)
+{
+    char p[48];
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_createtable(L, 0, 12);
+        entry(L, res, i, ctx);
+        snprintf(p, sizeof p, "%s[%d]", path, i + 1);
+        make_readonly(L, p, NULL);
+        lua_rawseti(L, -2, i + 1);
+    }
+    make_readonly(L, path, columns);
+}
+
+static void wheel_entry(lua_State *L, const SimResult *res, int w, void *ctx)
+{
+    const Vehicle *v = res->veh;
+    (void)ctx;
+    lua_pushstring(L, v->desc.tyre[w].name); lua_setfield(L, -2, "name");
+    lua_pushinteger(L, v->taxle[w] + 1); lua_setfield(L, -2, "axle");
+    lua_pushstring(L, v->ttrack[w] ? "R" : "L"); lua_setfield(L, -2, "side");
+    set_stats(L, &res->wheel[w], force_stats);
 }
 
 static void push_wheels(lua_State *L, const SimResult *res)
 {
-    const Vehicle *v = res->veh;
-    char path[48];
-    lua_createtable(L, res->nwheel, 0);
-    for (int w = 0; w < res->nwheel; w++) {
-        lua_createtable(L, 0, 12);
-        lua_pushstring(L, v->desc.tyre[w].name); lua_setfield(L, -2, "name");
-        lua_pushinteger(L, v->taxle[w] + 1); lua_setfield(L, -2, "axle");
-        lua_pushstring(L, v->ttrack[w] ? "R" : "L"); lua_setfield(L, -2, "side");
-        push_force_stats(L, &res->wheel[w]);
-        snprintf(path, sizeof path, "res.wheels[%d]", w + 1);
-        make_readonly(L, path, NULL);
-        lua_rawseti(L, -2, w + 1);
-    }
-    make_readonly(L, "res.wheels", wheel_cols);
+    push_list(L, res, "res.wheels", res->nwheel, wheel_cols, wheel_entry, NULL);
+}
+
+static void axle_entry(lua_State *L, const SimResult *res, int a, void *ctx)
+{
+    (void)ctx;
+    lua_pushfstring(L, "%d", a + 1); lua_setfield(L, -2, "name");
+    lua_pushinteger(L, a + 1); lua_setfield(L, -2, "axle");
+    set_stats(L, &res->axle[a], force_stats);
 }
 
 static void push_axles(lua_State *L, const SimResult *res)
 {
-    char path[48];
-    lua_createtable(L, res->naxle, 0);
-    for (int a = 0; a < res->naxle; a++) {
-        lua_createtable(L, 0, 11);
-        lua_pushfstring(L, "%d", a + 1); lua_setfield(L, -2, "name");
-        lua_pushinteger(L, a + 1); lua_setfield(L, -2, "axle");
-        push_force_stats(L, &res->axle[a]);
-        snprintf(path, sizeof path, "res.axles[%d]", a + 1);
-        make_readonly(L, path, NULL);
-        lua_rawseti(L, -2, a + 1);
-    }
-    make_readonly(L, "res.axles", axle_cols);
+    push_list(L, res, "res.axles", res->naxle, axle_cols, axle_entry, NULL);
 }
 
 /* suspension entries: name, side by the sign of y, group (a mirror pair of
  * links is one group, numbered in link order) */
+typedef struct SuspGroups {
+    int second[VEH_MAXLINK];      /* link e is the second of a mirror pair */
+    int group;                    /* the last entry's */
+} SuspGroups;
+
+static void susp_entry(lua_State *L, const SimResult *res, int k, void *ctx)
+{
+    SuspGroups *g = ctx;
+    const Vehicle *v = res->veh;
+    int e = v->susp_link[k];
+    const VehLink *l = &v->desc.link[e];
+    if (!(g->second[e] && k > 0 && v->susp_link[k - 1] == e - 1)) g->group++;
+    lua_pushstring(L, l->name); lua_setfield(L, -2, "name");
+    lua_pushinteger(L, g->group); lua_setfield(L, -2, "group");
+    lua_pushstring(L, l->y > 0 ? "L" : l->y < 0 ? "R" : "C"); lua_setfield(L, -2, "side");
+    lua_pushinteger(L, e + 1); lua_setfield(L, -2, "link");
+    set_stats(L, &res->susp[k], susp_stats);
+}
+
 static void push_suspension(lua_State *L, const SimResult *res)
 {
     const Vehicle *v = res->veh;
-    int second[VEH_MAXLINK] = { 0 };
+    SuspGroups g = { { 0 }, 0 };
     for (int u = 0; u < v->nlunit; u++)
-        if (v->lpair[u]) second[v->lunit[u] + 1] = 1;
-    char path[48];
-    lua_createtable(L, res->nsusp, 0);
-    int group = 0;
-    for (int k = 0; k < res->nsusp; k++) {
-        int e = v->susp_link[k];
-        const VehLink *l = &v->desc.link[e];
-        if (!(second[e] && k > 0 && v->susp_link[k - 1] == e - 1)) group++;
-        lua_createtable(L, 0, 7);
-        lua_pushstring(L, l->name); lua_setfield(L, -2, "name");
-        lua_pushinteger(L, group); lua_setfield(L, -2, "group");
-        lua_pushstring(L, l->y > 0 ? "L" : l->y < 0 ? "R" : "C"); lua_setfield(L, -2, "side");
-        lua_pushinteger(L, e + 1); lua_setfield(L, -2, "link");
-        vrsh_setnum(L, "fd", res->susp[k].fd);
-        vrsh_setnum(L, "bumpstop", res->susp[k].bumpstop);
-        vrsh_setnum(L, "max_compression", res->susp[k].max_compression);
-        snprintf(path, sizeof path, "res.suspension[%d]", k + 1);
-        make_readonly(L, path, NULL);
-        lua_rawseti(L, -2, k + 1);
-    }
-    make_readonly(L, "res.suspension", susp_cols);
+        if (v->lpair[u]) g.second[v->lunit[u] + 1] = 1;
+    push_list(L, res, "res.suspension", res->nsusp, susp_cols, susp_entry, &g);
 }
 
 static const char *const point_cols[] = { "name", "body", "x", "y", "rms", "aw", "peak", "vdv", NULL };
 
-/* the ride comfort of each point (l_sim.c's options 'points') */
+/* the ride comfort of each point (simulate's option 'points') */
+static void point_entry(lua_State *L, const SimResult *res, int p, void *ctx)
+{
+    const SimPoint *pt = &res->point[p];
+    (void)ctx;
+    lua_pushstring(L, pt->name); lua_setfield(L, -2, "name");
+    lua_pushstring(L, pt->body); lua_setfield(L, -2, "body");
+    set_stats(L, pt, point_place);
+    set_stats(L, &res->pstat[p], point_stats);
+}
+
 static void push_points(lua_State *L, const SimResult *res)
 {
-    char path[48];
-    lua_createtable(L, res->npoint, 0);
-    for (int p = 0; p < res->npoint; p++) {
-        const SimPoint *pt = &res->point[p];
-        const PointStats *ps = &res->pstat[p];
-        lua_createtable(L, 0, 8);
-        lua_pushstring(L, pt->name); lua_setfield(L, -2, "name");
-        lua_pushstring(L, pt->body); lua_setfield(L, -2, "body");
-        vrsh_setnum(L, "x", pt->x);
-        vrsh_setnum(L, "y", pt->y);
-        vrsh_setnum(L, "rms", ps->rms);
-        vrsh_setnum(L, "aw", ps->aw);
-        vrsh_setnum(L, "peak", ps->peak);
-        vrsh_setnum(L, "vdv", ps->vdv);
-        snprintf(path, sizeof path, "res.points[%d]", p + 1);
-        make_readonly(L, path, NULL);
-        lua_rawseti(L, -2, p + 1);
-    }
-    make_readonly(L, "res.points", point_cols);
+    push_list(L, res, "res.points", res->npoint, point_cols, point_entry, NULL);
 }
 
 static int r_csv(lua_State *L);
