@@ -82,14 +82,61 @@ static const char *const methods[] = { "params", "scale", "static", "distances",
 /* ---- the description as a Lua table ------------------------------------ */
 
 static const char *const top_fields[] = { "name", "g", "vmu", "bodies", "links", "tyres", NULL };
-static const char *const body_fields[] = { "name", "mass", "Iy", "Ix", "x", NULL };
-static const char *const link_fields[] = { "name", "upper", "lower", "x", "y", "k", "c", "mu", "friction",
-                                           "vmu", "kbs", "fd", NULL };
-static const char *const tyre_fields[] = { "name", "body", "x", "y", "k", "c", "footprint", "track", "axle", NULL };
 
-/* every key of the table at idx is in names; w says where ("bodies[2]") */
-static void checkfields(lua_State *L, int idx, const char *fn, const char *w, const char *const names[])
+/* The fields of a body, a link and a tyre, in the order they are read and
+ * listed: read_desc reads them, push_desc writes them back, checkfields
+ * names them.  A number that is absent is NaN (DF_NUM: the core's "not
+ * given") or 0 (DF_NUM0); push_desc leaves out a NaN. */
+enum { DF_STR, DF_NUM, DF_NUM0, DF_TRACK, DF_AXLE };
+typedef struct DescField {
+    const char *name;
+    int type;
+    size_t offset;
+    size_t size;                                   /* DF_STR: the buffer's */
+} DescField;
+#define DSTR(T, m) { #m, DF_STR, offsetof(T, m), sizeof ((T *)0)->m }
+#define DNUM(T, m) { #m, DF_NUM, offsetof(T, m), 0 }
+#define DNUM0(T, m) { #m, DF_NUM0, offsetof(T, m), 0 }
+static const DescField body_fields[] = {
+    DSTR(VehBody, name), DNUM(VehBody, mass), DNUM(VehBody, Iy), DNUM(VehBody, Ix), DNUM(VehBody, x), { NULL, 0, 0, 0 }
+};
+static const DescField link_fields[] = {
+    DSTR(VehLink, name), DSTR(VehLink, upper), DSTR(VehLink, lower), DNUM(VehLink, x), DNUM(VehLink, y),
+    DNUM0(VehLink, k), DNUM0(VehLink, c), DNUM(VehLink, mu), DNUM(VehLink, friction), DNUM(VehLink, vmu),
+    DNUM0(VehLink, kbs), DNUM(VehLink, fd), { NULL, 0, 0, 0 }
+};
+static const DescField tyre_fields[] = {
+    DSTR(VehTyre, name), DSTR(VehTyre, body), DNUM(VehTyre, x), DNUM(VehTyre, y), DNUM(VehTyre, k),
+    DNUM0(VehTyre, c), DNUM0(VehTyre, footprint), { "track", DF_TRACK, offsetof(VehTyre, track), 0 },
+    { "axle", DF_AXLE, offsetof(VehTyre, axle), 0 }, { NULL, 0, 0, 0 }
+};
+#undef DSTR
+#undef DNUM
+#undef DNUM0
+
+/* the description's lists: key, fields, element size, most elements, and
+ * where in a VehDesc the array and its count are */
+enum { PART_BODY, PART_LINK, PART_TYRE, NPART };
+static const struct DescPart {
+    const char *key;
+    const DescField *fields;
+    size_t size;
+    int max;
+    size_t array, count;
+} parts[NPART] = {
+    { "bodies", body_fields, sizeof(VehBody), VEH_MAXBODY, offsetof(VehDesc, body), offsetof(VehDesc, nbody) },
+    { "links", link_fields, sizeof(VehLink), VEH_MAXLINK, offsetof(VehDesc, link), offsetof(VehDesc, nlink) },
+    { "tyres", tyre_fields, sizeof(VehTyre), VEH_MAXTYRE, offsetof(VehDesc, tyre), offsetof(VehDesc, ntyre) },
+};
+
+/* every key of the table at idx is one of names, records stride bytes apart
+ * whose first member is the name, the last one's NULL; w says where
+ * ("bodies[2]") */
+static void checkfields(lua_State *L, int idx, const char *fn, const char *w, const void *names, size_t stride)
 {
+    int n = 0;
+#define NAME(i) (*(const char *const *)((const char *)names + (size_t)(i) * stride))
+    while (NAME(n)) n++;
     lua_pushnil(L);
     while (lua_next(L, idx)) {
         lua_pop(L, 1);
@@ -97,17 +144,19 @@ static void checkfields(lua_State *L, int idx, const char *fn, const char *w, co
             luaL_error(L, "%s: %s: field names must be strings (got %s)", fn, w, luaL_typename(L, -1));
         const char *k = lua_tostring(L, -1);
         int ok = 0;
-        for (int i = 0; names[i] && !ok; i++) ok = strcmp(names[i], k) == 0;
+        for (int i = 0; i < n && !ok; i++) ok = strcmp(NAME(i), k) == 0;
         if (!ok) {
-            const char *near = vrsh_closest(k, names);
+            char near[64];
             luaL_Buffer b;
             luaL_buffinit(L, &b);
-            for (int i = 0; names[i]; i++) { luaL_addstring(&b, i ? " " : ""); luaL_addstring(&b, names[i]); }
+            for (int i = 0; i < n; i++) { luaL_addstring(&b, i ? " " : ""); luaL_addstring(&b, NAME(i)); }
             luaL_pushresult(&b);
-            if (near) luaL_error(L, "%s: %s: unknown field '%s' (did you mean '%s'?)", fn, w, k, near);
+            if (names_closest(k, names, stride, n, 1, near, sizeof near))
+                luaL_error(L, "%s: %s: unknown field '%s' (did you mean '%s'?)", fn, w, k, near);
             luaL_error(L, "%s: %s: unknown field '%s' (fields: %s)", fn, w, k, lua_tostring(L, -1));
         }
     }
+#undef NAME
 }
 
 /* field k of the table at idx as a number; NaN when absent */
@@ -177,84 +226,29 @@ static int element(lua_State *L, const char *kind, int i, const char *fn, char *
     return lua_gettop(L);
 }
 
-/* read the description table at idx into d (types and field names; the
- * rules are vehicle_new's) */
-static void read_desc(lua_State *L, int idx, VehDesc *d, const char *fn)
+/* the fields of one element (the table at e) into el */
+static void read_fields(lua_State *L, int e, void *el, const DescField *f, const char *fn, const char *w)
 {
-    idx = lua_absindex(L, idx);
-    if (!lua_istable(L, idx)) luaL_error(L, "%s: the description must be a table (got %s)", fn, luaL_typename(L, idx));
-    checkfields(L, idx, fn, "description", top_fields);
-    vehdesc_init(d);
-    strfield(L, idx, "name", d->name, sizeof d->name, fn, "description");
-    double g = numfield(L, idx, "g", fn, "vehicle"), vmu = numfield(L, idx, "vmu", fn, "vehicle");
-    if (!isnan(g)) d->g = g;
-    if (!isnan(vmu)) d->vmu = vmu;
-    char w[80];
-    d->nbody = arrayfield(L, idx, "bodies", VEH_MAXBODY, fn);
-    for (int i = 0; i < d->nbody; i++) {
-        int e = element(L, "bodies", i, fn, w, sizeof w);
-        checkfields(L, e, fn, w, body_fields);
-        VehBody *b = &d->body[i];
-        strfield(L, e, "name", b->name, sizeof b->name, fn, w);
-        b->mass = numfield(L, e, "mass", fn, w);
-        b->Iy = numfield(L, e, "Iy", fn, w);
-        b->Ix = numfield(L, e, "Ix", fn, w);
-        b->x = numfield(L, e, "x", fn, w);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-    d->nlink = arrayfield(L, idx, "links", VEH_MAXLINK, fn);
-    for (int i = 0; i < d->nlink; i++) {
-        int e = element(L, "links", i, fn, w, sizeof w);
-        checkfields(L, e, fn, w, link_fields);
-        VehLink *l = &d->link[i];
-        vehdesc_link_default(l);
-        strfield(L, e, "name", l->name, sizeof l->name, fn, w);
-        strfield(L, e, "upper", l->upper, sizeof l->upper, fn, w);
-        strfield(L, e, "lower", l->lower, sizeof l->lower, fn, w);
-        l->x = numfield(L, e, "x", fn, w);
-        l->y = numfield(L, e, "y", fn, w);
-        l->k = numfield(L, e, "k", fn, w);
-        l->c = numfield(L, e, "c", fn, w);
-        l->mu = numfield(L, e, "mu", fn, w);
-        l->friction = numfield(L, e, "friction", fn, w);
-        l->vmu = numfield(L, e, "vmu", fn, w);
-        l->kbs = numfield(L, e, "kbs", fn, w);
-        l->fd = numfield(L, e, "fd", fn, w);
-        if (isnan(l->k)) l->k = 0.0;
-        if (isnan(l->c)) l->c = 0.0;
-        if (isnan(l->kbs)) l->kbs = 0.0;
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-    d->ntyre = arrayfield(L, idx, "tyres", VEH_MAXTYRE, fn);
-    for (int i = 0; i < d->ntyre; i++) {
-        int e = element(L, "tyres", i, fn, w, sizeof w);
-        checkfields(L, e, fn, w, tyre_fields);
-        VehTyre *t = &d->tyre[i];
-        vehdesc_tyre_default(t);
-        strfield(L, e, "name", t->name, sizeof t->name, fn, w);
-        strfield(L, e, "body", t->body, sizeof t->body, fn, w);
-        t->x = numfield(L, e, "x", fn, w);
-        t->y = numfield(L, e, "y", fn, w);
-        t->k = numfield(L, e, "k", fn, w);
-        t->c = numfield(L, e, "c", fn, w);
-        t->footprint = numfield(L, e, "footprint", fn, w);
-        if (isnan(t->c)) t->c = 0.0;
-        if (isnan(t->footprint)) t->footprint = 0.0;
-        lua_pushliteral(L, "track");
+    for (; f->name; f++) {
+        char *p = (char *)el + f->offset;
+        if (f->type == DF_STR) {
+            strfield(L, e, f->name, p, f->size, fn, w);
+            continue;
+        }
+        if (f->type == DF_NUM || f->type == DF_NUM0) {
+            double v = numfield(L, e, f->name, fn, w);
+            *(double *)p = isnan(v) && f->type == DF_NUM0 ? 0.0 : v;
+            continue;
+        }
+        lua_pushstring(L, f->name);
         int ty = lua_rawget(L, e);
-        if (ty != LUA_TNIL) {
+        if (ty != LUA_TNIL && f->type == DF_TRACK) {
             const char *s = ty == LUA_TSTRING ? lua_tostring(L, -1) : NULL;
-            if (s && strcmp(s, "left") == 0) t->track = 0;
-            else if (s && strcmp(s, "right") == 0) t->track = 1;
+            if (s && strcmp(s, "left") == 0) *(int *)p = 0;
+            else if (s && strcmp(s, "right") == 0) *(int *)p = 1;
             else luaL_error(L, "%s: %s: track must be \"left\" or \"right\" (got %s)", fn, w,
                             s ? s : luaL_typename(L, -1));
-        }
-        lua_pop(L, 1);
-        lua_pushliteral(L, "axle");
-        ty = lua_rawget(L, e);
-        if (ty != LUA_TNIL) {
+        } else if (ty != LUA_TNIL) {                 /* DF_AXLE */
             lua_Integer a = lua_isinteger(L, -1) ? lua_tointeger(L, -1) : 0;
             if (ty == LUA_TNUMBER && !lua_isinteger(L, -1)) {
                 double x = lua_tonumber(L, -1);
@@ -263,12 +257,40 @@ static void read_desc(lua_State *L, int idx, VehDesc *d, const char *fn)
             if (!(a >= 1 && a <= VEH_MAXTYRE))
                 luaL_error(L, "%s: %s: axle must be a whole number in 1 .. %d (got %s)", fn, w, VEH_MAXTYRE,
                            lua_type(L, -1) == LUA_TNUMBER ? lua_tostring(L, -1) : luaL_typename(L, -1));
-            t->axle = (int)a;
+            *(int *)p = (int)a;
         }
         lua_pop(L, 1);
+    }
+}
+
+/* read the description table at idx into d (types and field names; the
+ * rules are vehicle_new's) */
+static void read_desc(lua_State *L, int idx, VehDesc *d, const char *fn)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx)) luaL_error(L, "%s: the description must be a table (got %s)", fn, luaL_typename(L, idx));
+    checkfields(L, idx, fn, "description", top_fields, sizeof top_fields[0]);
+    vehdesc_init(d);
+    strfield(L, idx, "name", d->name, sizeof d->name, fn, "description");
+    double g = numfield(L, idx, "g", fn, "vehicle"), vmu = numfield(L, idx, "vmu", fn, "vehicle");
+    if (!isnan(g)) d->g = g;
+    if (!isnan(vmu)) d->vmu = vmu;
+    char w[80];
+    for (int p = 0; p < NPART; p++) {
+        const struct DescPart *dp = &parts[p];
+        int *count = (int *)((char *)d + dp->count);
+        *count = arrayfield(L, idx, dp->key, dp->max, fn);
+        for (int i = 0; i < *count; i++) {
+            void *el = (char *)d + dp->array + (size_t)i * dp->size;
+            int e = element(L, dp->key, i, fn, w, sizeof w);
+            checkfields(L, e, fn, w, dp->fields, sizeof dp->fields[0]);
+            if (p == PART_LINK) vehdesc_link_default(el);
+            if (p == PART_TYRE) vehdesc_tyre_default(el);
+            read_fields(L, e, el, dp->fields, fn, w);
+            lua_pop(L, 1);
+        }
         lua_pop(L, 1);
     }
-    lua_pop(L, 1);
 }
 
 static void setstr(lua_State *L, const char *k, const char *v)
@@ -284,54 +306,24 @@ static void push_desc(lua_State *L, const VehDesc *d)
     if (d->name[0]) setstr(L, "name", d->name);
     vrsh_setnum(L, "g", d->g);
     vrsh_setnum(L, "vmu", d->vmu);
-    lua_createtable(L, d->nbody, 0);
-    for (int i = 0; i < d->nbody; i++) {
-        const VehBody *b = &d->body[i];
-        lua_createtable(L, 0, 5);
-        setstr(L, "name", b->name);
-        vrsh_setnum(L, "mass", b->mass);
-        if (!isnan(b->Iy)) vrsh_setnum(L, "Iy", b->Iy);
-        if (!isnan(b->Ix)) vrsh_setnum(L, "Ix", b->Ix);
-        vrsh_setnum(L, "x", b->x);
-        lua_rawseti(L, -2, i + 1);
+    for (int p = 0; p < NPART; p++) {
+        const struct DescPart *dp = &parts[p];
+        int n = *(const int *)((const char *)d + dp->count);
+        lua_createtable(L, n, 0);
+        for (int i = 0; i < n; i++) {
+            const char *el = (const char *)d + dp->array + (size_t)i * dp->size;
+            lua_createtable(L, 0, 12);
+            for (const DescField *f = dp->fields; f->name; f++) {
+                const char *v = el + f->offset;
+                if (f->type == DF_STR) setstr(L, f->name, v);
+                else if (f->type == DF_TRACK) setstr(L, f->name, *(const int *)v == 0 ? "left" : "right");
+                else if (f->type == DF_AXLE) { lua_pushinteger(L, *(const int *)v); lua_setfield(L, -2, f->name); }
+                else if (!isnan(*(const double *)v)) vrsh_setnum(L, f->name, *(const double *)v);
+            }
+            lua_rawseti(L, -2, i + 1);
+        }
+        lua_setfield(L, -2, dp->key);
     }
-    lua_setfield(L, -2, "bodies");
-    lua_createtable(L, d->nlink, 0);
-    for (int i = 0; i < d->nlink; i++) {
-        const VehLink *l = &d->link[i];
-        lua_createtable(L, 0, 12);
-        setstr(L, "name", l->name);
-        setstr(L, "upper", l->upper);
-        setstr(L, "lower", l->lower);
-        vrsh_setnum(L, "x", l->x);
-        vrsh_setnum(L, "y", l->y);
-        vrsh_setnum(L, "k", l->k);
-        vrsh_setnum(L, "c", l->c);
-        if (!isnan(l->mu)) vrsh_setnum(L, "mu", l->mu);
-        if (!isnan(l->friction)) vrsh_setnum(L, "friction", l->friction);
-        if (!isnan(l->vmu)) vrsh_setnum(L, "vmu", l->vmu);
-        vrsh_setnum(L, "kbs", l->kbs);
-        if (!isnan(l->fd)) vrsh_setnum(L, "fd", l->fd);
-        lua_rawseti(L, -2, i + 1);
-    }
-    lua_setfield(L, -2, "links");
-    lua_createtable(L, d->ntyre, 0);
-    for (int i = 0; i < d->ntyre; i++) {
-        const VehTyre *t = &d->tyre[i];
-        lua_createtable(L, 0, 9);
-        setstr(L, "name", t->name);
-        setstr(L, "body", t->body);
-        vrsh_setnum(L, "x", t->x);
-        vrsh_setnum(L, "y", t->y);
-        vrsh_setnum(L, "k", t->k);
-        vrsh_setnum(L, "c", t->c);
-        vrsh_setnum(L, "footprint", t->footprint);
-        setstr(L, "track", t->track == 0 ? "left" : "right");
-        lua_pushinteger(L, t->axle);
-        lua_setfield(L, -2, "axle");
-        lua_rawseti(L, -2, i + 1);
-    }
-    lua_setfield(L, -2, "tyres");
 }
 
 /* ---- library vehicles (lua/vehicles.lua) ------------------------------- */
@@ -626,17 +618,24 @@ static int scale_built(VehDesc *d, const char *fam, double f)
     return 0;
 }
 
-static double checkfactor(lua_State *L, const char *name)
+/* the next entry of t:scale's factor table (argument 2; the key of the last
+ * one on the stack top): its family name, with its factor in *f and the
+ * key and value left on the stack; NULL after the last */
+static const char *next_factor(lua_State *L, double *f)
 {
+    if (!lua_next(L, 2)) return NULL;
+    if (lua_type(L, -2) != LUA_TSTRING)
+        luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
+    const char *name = lua_tostring(L, -2);
     if (lua_type(L, -1) != LUA_TNUMBER)
         luaL_error(L, "truck:scale: factor '%s' must be a number (got %s)", name, luaL_typename(L, -1));
-    double f = lua_tonumber(L, -1);
-    if (!(f >= 0.0) || f > 1e300) {
+    *f = lua_tonumber(L, -1);
+    if (!(*f >= 0.0) || *f > 1e300) {
         char buf[32];
         luaL_error(L, "truck:scale: factor '%s' must be a finite number >= 0 (got %s)", name,
-                   vrsh_fmtnum(buf, sizeof buf, f));
+                   vrsh_fmtnum(buf, sizeof buf, *f));
     }
-    return f;
+    return name;
 }
 
 /* t:scale{family = factor, ...} -> new truck */
@@ -646,6 +645,7 @@ static int t_scale(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     LTruck *t = newtruck(L, src->kind);                   /* stack: t, factors, new */
     int ti = lua_gettop(L);
+    double f;
     t->p = src->p;
     if (src->kind == KIND_LIBRARY) {
         lua_getiuservalue(L, 1, 1);
@@ -657,11 +657,7 @@ static int t_scale(lua_State *L)
         lua_pushvalue(L, vals); lua_setfield(L, -2, "values");
         lua_setiuservalue(L, ti, 1);
         lua_pushnil(L);
-        while (lua_next(L, 2)) {
-            if (lua_type(L, -2) != LUA_TSTRING)
-                return luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
-            const char *name = lua_tostring(L, -2);
-            double f = checkfactor(L, name);
+        for (const char *name; (name = next_factor(L, &f)) != NULL;) {
             lib_spec(L, 1, "truck:scale");
             lua_pushvalue(L, vals);
             lua_pushstring(L, name);
@@ -679,11 +675,7 @@ static int t_scale(lua_State *L)
         VehDesc *d = scratch_desc(L);
         *d = src->veh->desc;
         lua_pushnil(L);
-        while (lua_next(L, 2)) {
-            if (lua_type(L, -2) != LUA_TSTRING)
-                return luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
-            const char *name = lua_tostring(L, -2);
-            double f = checkfactor(L, name);
+        for (const char *name; (name = next_factor(L, &f)) != NULL;) {
             if (scale_built(d, name, f) != 0) {
                 const char *near = vrsh_closest(name, built_families);
                 if (near) return luaL_error(L, "truck:scale: unknown family '%s' (did you mean '%s'?)", name, near);
@@ -697,11 +689,7 @@ static int t_scale(lua_State *L)
         return 1;
     }
     lua_pushnil(L);
-    while (lua_next(L, 2)) {
-        if (lua_type(L, -2) != LUA_TSTRING)
-            return luaL_error(L, "truck:scale: family names must be strings (got %s)", luaL_typename(L, -2));
-        const char *name = lua_tostring(L, -2);
-        double f = checkfactor(L, name);
+    for (const char *name; (name = next_factor(L, &f)) != NULL;) {
         if (truck_scale(&t->p, name, f) != 0) {
             char near[160];
             if (names_closest(name, truck_families, sizeof truck_families[0], truck_nfamilies, 3, near, sizeof near) ||
