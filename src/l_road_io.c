@@ -27,14 +27,10 @@ static double unit_opt(lua_State *L, int t, const char *fn, const char *key, con
     return m;
 }
 
-/* a finite number option; 0 when absent, 1 when read */
+/* a number option, any but nan (max_step = math.huge is no limit); 0 when absent, 1 when read */
 static int num_opt(lua_State *L, int t, const char *fn, const char *key, double *v)
 {
-    int ty = vrsh_optfield(L, t, key);
-    if (ty == LUA_TNIL) { lua_pop(L, 1); return 0; }
-    if (ty != LUA_TNUMBER) luaL_error(L, "%s: option '%s' must be a number (got %s)", fn, key, luaL_typename(L, -1));
-    *v = lua_tonumber(L, -1);
-    lua_pop(L, 1);
+    if (!vrsh_optnumber(L, t, fn, key, v)) return 0;
     if (isnan(*v)) luaL_error(L, "%s: option '%s' must be a number, not nan", fn, key);
     return 1;
 }

@@ -1,6 +1,6 @@
 /* l_sim.c — the Lua binding of simulations: global `simulate(t, r, opts)`
  * and the `vrsh.result` userdata (fields wheels/axles/suspension/...,
- * methods csv/series/columns, a compact __tostring).  Options are read in
+ * methods csv/series/columns/psd, a compact __tostring).  Options are read in
  * km/h and converted; the run itself is sim_run (sim.c).  A result keeps a
  * copy of its truck and a reference to its road in its user value. */
 #include "vrsh.h"
@@ -191,9 +191,8 @@ static LResult *checkresult(lua_State *L, int idx)
     return luaL_checkudata(L, idx, RESULT_MT);
 }
 
-/* Push an empty result userdata that keeps a copy of the truck at truck_idx
- * and the road at road_idx (nil for flat) in its user value; returns its
- * SimResult for sim_run to fill. */
+/* the record's chunks are malloc'd, out of the collector's sight: it is told
+ * of them, so that garbage results are freed at the pace of their size */
 void vrsh_sim_account(lua_State *L, const SimResult *res)
 {
     /* LUA_GCSTEP with n: the collector works as if n KiB had been allocated */
@@ -201,6 +200,9 @@ void vrsh_sim_account(lua_State *L, const SimResult *res)
     if (kib > 0) lua_gc(L, LUA_GCSTEP, kib > 1048576 ? 1048576 : (int)kib);
 }
 
+/* Push an empty result userdata that keeps a copy of the truck at truck_idx
+ * and the road at road_idx (nil for flat) in its user value; returns its
+ * SimResult for sim_run to fill. */
 SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx)
 {
     truck_idx = lua_absindex(L, truck_idx);
@@ -228,7 +230,7 @@ typedef struct RunProgress {
     double start;                 /* wall clock at t = 0 */
     int bar;                      /* registry ref of the progress bar, LUA_NOREF: none yet */
     int off;                      /* no bar: not a terminal, quiet, or it failed */
-    int failed;                   /* the bar's Lua code raised: stop (the message is in ->err) */
+    int failed;                   /* the bar's Lua code raised: stop (the message is in ->bar) */
 } RunProgress;
 
 static double wall(void)
