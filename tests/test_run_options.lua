@@ -172,6 +172,8 @@ test("res:psd: a recorded column's spectrum in Hz, its integral the variance", f
   fails("result:psd: unknown option 'segmnt' %(did you mean segment", res.psd, res, "F1", { segmnt = 1 })
   fails("result:psd: option 'segment' must be between 16 samples", res.psd, res, "F1", { segment = 1e9 })
   fails("result:psd: option 'window' must be 'hann', 'hamming' or 'rect' %(got 'box'%)", res.psd, res, "F1", { window = "box" })
+  fails("result:psd: option 'overlap' must be in %[0, 1%) %(got 1%)", res.psd, res, "F1", { overlap = 1 })
+  fails("result:psd: option 'overlap' must be a number %(got string%)", res.psd, res, "F1", { overlap = "half" })
   fails("result:psd: nothing was recorded", function()
     local nr = simulate(q, sine_road(100, 3, 0.003), { speed = 36, record = false })
     return nr:psd("F1")
