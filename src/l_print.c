@@ -111,17 +111,24 @@ static int tostring_protected(lua_State *L)
     return 1;
 }
 
+/* call the function under the top nargs values, which show the value at idx
+ * (absolute), for one result; on an error the result is "<type: what: message>" */
+static void pcall_shown(lua_State *L, int idx, int nargs, const char *what)
+{
+    if (lua_pcall(L, nargs, 1, 0) != LUA_OK) {
+        const char *msg = lua_tostring(L, -1);
+        lua_pushfstring(L, "<%s: %s: %s>", luaL_typename(L, idx), what, msg ? msg : "?");
+        lua_remove(L, -2);
+    }
+}
+
 /* __tostring and friends run user code: protect them one value at a time */
 static void push_tostring(lua_State *L, int idx)
 {
     idx = lua_absindex(L, idx);
     lua_pushcfunction(L, tostring_protected);
     lua_pushvalue(L, idx);
-    if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
-        const char *msg = lua_tostring(L, -1);
-        lua_pushfstring(L, "<%s: __tostring failed: %s>", luaL_typename(L, idx), msg ? msg : "?");
-        lua_remove(L, -2);
-    }
+    pcall_shown(L, idx, 1, "__tostring failed");
 }
 
 static void push_function(lua_State *L, int idx)
@@ -464,11 +471,7 @@ static void push_rendering(lua_State *L, int idx, int depth, int items, int widt
     lua_pushinteger(L, items);
     lua_pushinteger(L, width);
     lua_pushboolean(L, whole);
-    if (lua_pcall(L, 5, 1, 0) != LUA_OK) {
-        const char *msg = lua_tostring(L, -1);
-        lua_pushfstring(L, "<%s: cannot print: %s>", luaL_typename(L, idx), msg ? msg : "?");
-        lua_remove(L, -2);
-    }
+    pcall_shown(L, idx, 5, "cannot print");
 }
 
 void vrsh_pp_push(lua_State *L, int idx)
