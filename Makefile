@@ -29,7 +29,9 @@ PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 # lua.h): every object waits for the check
 PKG_OK     := $(shell pkg-config --exists $(PKGS) 2>/dev/null && echo yes)
 NEED_PKGS  := $(if $(PKG_OK),,need-packages)
-ALL_CFLAGS = -std=c99 $(OPT) $(WARN) -pthread -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600 \
+# -ffp-contract=off: no multiply-add is fused, whatever CFLAGS add (a
+# -march with FMA): the lanes and the one-run code must round alike
+ALL_CFLAGS = -std=c99 $(OPT) $(WARN) -ffp-contract=off -pthread -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600 \
              -DVRSH_VERSION='"$(VERSION)"' $(MPI_DEF) -Isrc -I$(B) $(PKG_CFLAGS) $(CFLAGS)
 ALL_LIBS   = $(PKG_LIBS) -lpthread -lm $(LDFLAGS)
 # the C unit tests, the fuzz drivers and the benchmark core link the core

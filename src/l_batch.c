@@ -73,7 +73,6 @@ static int jobs_gc(lua_State *L)
     return 0;
 }
 
-enum { SIM_NOTRUN = -100 };         /* a job a failure elsewhere kept from starting */
 
 /* After a batch on a cluster: every rank sends the jobs it ran (status,
  * message, result) and takes the others'; returns the status every rank

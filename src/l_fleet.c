@@ -328,7 +328,7 @@ static int fleet_l_run(lua_State *L)
             j->opts.on_sample = fleet_pass_sample;
             j->opts.sample_ctx = &f->pass[i];
             j->res = &f->res[i];
-            j->status = SIM_OK;
+            j->status = SIM_NOTRUN;          /* until the pool starts it */
             j->err[0] = 0;
             if (size == 1 || p % (size_t)size == (size_t)rank) f->order[mine++] = i;
         }

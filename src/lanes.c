@@ -5,8 +5,14 @@
  * so the lanes reproduce the one-run path to the last bit.  (The build is
  * ISO C, so no multiply-add is contracted; the AVX2 clone has no FMA.) */
 #include "lanes.h"
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* the one-run code must round as the lanes do: in double, not wider */
+#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+#error "lanes.c needs FLT_EVAL_METHOD 0 (SSE2 arithmetic), or the lanes would not reproduce the one-run results"
+#endif
 
 typedef vlane_mask vmask;
 typedef unsigned long long vbits __attribute__((vector_size(LANES * sizeof(double))));

@@ -19,7 +19,6 @@
 #include <gsl/gsl_odeiv2.h>
 
 #define POLL_EVERY 100
-#define BLOWUP 1e6
 #define CHUNK_ALIGN ((size_t)SIM_CHUNK_BYTES)
 #define MAX_WORK 1e9        /* samples per run */
 
@@ -134,7 +133,7 @@ static int progress(const SimRun *s, double t)
 static int stepped(SimRun *s, long steps, double t, const double *y)
 {
     for (int i = 0; y && i < s->n; i++)
-        if (!(fabs(y[i]) <= BLOWUP)) {
+        if (!(fabs(y[i]) <= SIM_BLOWUP)) {
             const Vehicle *v = s->m.veh;
             char name[2 * VEH_NAMELEN];
             vehicle_dof_name(v, i % v->ndof, name, sizeof name);

@@ -151,7 +151,7 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         /* fill the free lanes */
         int busy = 0;
         for (int l = 0; l < LANES; l++) {
-            while (w->slot[l].job == NONE && !spent) {
+            while (l < p->lanes && w->slot[l].job == NONE && !spent) {
                 size_t i = next != NONE ? next : take(p, &c);
                 next = NONE;
                 if (i == NONE) { spent = 1; break; }
@@ -191,12 +191,10 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         lanes_road(&w->lm, te, end);
         lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
         memcpy(w->y, w->yn, (size_t)N * sizeof w->y[0]);
-        /* the blow-up check of every lane at once: |y| <= 1e6, NaN fails */
-        vlane_mask bad = { 0 };
-        for (int i = 0; i < N; i++) {
-            vlane a = (vlane)((vlane_mask)w->y[i] & ~((vlane_mask){ 0 } + (long long)0x8000000000000000ULL));
-            bad |= ~(vlane_mask)(a <= 1e6);
-        }
+        /* the blow-up check of every lane at once: |y| <= SIM_BLOWUP, NaN fails */
+        vlane_mask ok = ~(vlane_mask){ 0 };
+        for (int i = 0; i < N; i++) ok &= (vlane_mask)(w->y[i] >= -SIM_BLOWUP) & (vlane_mask)(w->y[i] <= SIM_BLOWUP);
+        vlane_mask bad = ~ok;
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
@@ -274,7 +272,11 @@ SimPool *sim_pool_start(SimJob *jobs, const size_t *order, size_t norder, int wo
     if (!p) return NULL;
     p->jobs = jobs;
     p->norder = norder;
-    p->lanes = lanes > 1 ? LANES : 1;
+    if (workers <= 0) workers = batch_cpus();
+    /* lanes per worker: as many as keep every worker busy, up to LANES (8
+     * jobs on 8 cores run one per core, 200 on 2 fill four lanes each) */
+    size_t per = lanes > 1 ? (norder + (size_t)workers - 1) / (size_t)workers : 1;
+    p->lanes = per < 1 ? 1 : per > LANES ? LANES : (int)per;
     p->on_done = on_done;
     p->ctx = ctx;
     p->failed = NONE;
@@ -287,9 +289,7 @@ SimPool *sim_pool_start(SimJob *jobs, const size_t *order, size_t norder, int wo
     for (size_t k = 0; k < norder; k++) p->order[k] = order ? order[k] : k;
     if (classify(p) != 0) { pool_free(p); return NULL; }
     if (pthread_mutex_init(&p->mu, NULL) != 0) { pool_free(p); return NULL; }
-    if (workers <= 0) workers = batch_cpus();
-    /* a worker per LANES jobs at most: lanes are better filled than threads */
-    size_t per = (size_t)p->lanes, want = (norder + per - 1) / per;
+    size_t want = (norder + (size_t)p->lanes - 1) / (size_t)p->lanes;
     if (want < 1) want = 1;
     if ((size_t)workers > want) workers = (int)want;
     p->b = batch_start((size_t)workers, workers, worker, p);

@@ -10,6 +10,10 @@
 #include <stddef.h>
 #include "sim.h"
 
+/* the status of a job the pool never started (after a failure elsewhere);
+ * callers set it before the run when they need to tell */
+enum { SIM_NOTRUN = -100 };
+
 typedef struct SimJob {
     const Vehicle *veh;       /* read only; alive until sim_pool_finish */
     const Road *road;         /* NULL: flat */
@@ -23,7 +27,8 @@ typedef struct SimPool SimPool;
 
 /* Start running jobs[order[0]], jobs[order[1]], ... jobs[order[norder-1]]
  * (order NULL: 0 .. norder-1) on `workers` threads (<= 0: every CPU) with
- * `lanes` runs per worker (1: one at a time, else LANES).  on_done, when not
+ * up to `lanes` runs per worker (1: one at a time; else up to LANES, fewer
+ * when there are few jobs for the workers).  on_done, when not
  * NULL, is called on the worker's thread with a job's index after it ended
  * with SIM_OK.  After a job fails only jobs with lower indices are started,
  * so the failure reported is the one a serial run stops at; Ctrl-C

@@ -7,6 +7,9 @@
 #define VRSH_SIM_RUN_H
 #include "sim.h"
 
+/* a coordinate or rate past this (or not finite) is a blow-up */
+#define SIM_BLOWUP 1e6
+
 /* a point's vertical acceleration: sum of coef * (second derivative of dof) */
 typedef struct PointRow {
     int n, dof[3];
