@@ -175,25 +175,6 @@ static void job_options(lua_State *L, int idx, size_t i, SimOptions *o)
     lua_pop(L, 1);
 }
 
-static int checkworkers(lua_State *L, int oidx)
-{
-    if (oidx == 0) return batch_cpus();
-    int t = vrsh_optfield(L, oidx, "workers");
-    int w;
-    if (t == LUA_TNIL) w = batch_cpus();
-    else {
-        int isint;
-        lua_Integer v = lua_tointegerx(L, -1, &isint);
-        if (!isint || v < 1 || v > 1024) {
-            const char *got = lua_type(L, -1) == LUA_TNUMBER ? luaL_tolstring(L, -1, NULL) : luaL_typename(L, -1);
-            luaL_error(L, "simulate_batch: option 'workers' must be an integer in 1..1024 (got %s)", got);
-        }
-        w = (int)v;
-    }
-    lua_pop(L, 1);
-    return w;
-}
-
 static const char *const batch_opts[] = { "workers", "lanes", "progress", "quiet", "label", NULL };
 
 /* The progress callback: opts.progress (a function, or false for none), else
@@ -231,7 +212,7 @@ static int batch_l_run(lua_State *L)
         oidx = 2;
     }
     lua_settop(L, 2);
-    int workers = checkworkers(L, oidx);
+    int workers = (int)vrsh_optint(L, oidx, "simulate_batch", "workers", batch_cpus(), 1, 1024);
     int lanes = vrsh_optbool(L, oidx, "simulate_batch", "lanes", 1);   /* runs of one layout step together */
     if (oidx) {
         int t = vrsh_optfield(L, oidx, "label");

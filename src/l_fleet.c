@@ -87,8 +87,6 @@ static int add_vehicle(lua_State *L, Fleet *f, const char *what)
     return f->nveh++;
 }
 
-static void setnum(lua_State *L, const char *k, double v) { lua_pushnumber(L, v); lua_setfield(L, -2, k); }
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -178,7 +176,7 @@ static int fleet_l_run(lua_State *L)
     size_t n = f->n = (size_t)passes;
     double dx = vrsh_optnum(L, 1, FN, "dx", 0.5, 0.01, 0, 100, "");
     double seed = vrsh_optnum(L, 1, FN, "seed", 1, 1, 0, 4294967295.0, "");
-    int workers = (int)vrsh_optnum(L, 1, FN, "workers", batch_cpus(), 1, 0, 1024, "");
+    int workers = (int)vrsh_optint(L, 1, FN, "workers", batch_cpus(), 1, 1024);
     int lanes = vrsh_optbool(L, 1, FN, "lanes", 1);
     f->pv = calloc(n, sizeof *f->pv);
     f->ps = calloc(n, sizeof *f->ps);
@@ -379,7 +377,7 @@ static int fleet_l_run(lua_State *L)
             const SimResult *r = &f->res[i];
             lua_createtable(L, 0, 8);
             lua_pushinteger(L, f->pv[p] + 1); lua_setfield(L, -2, "vehicle");
-            setnum(L, "speed", f->ps[p] * 3.6);
+            vrsh_setnum(L, "speed", f->ps[p] * 3.6);
             double dlc = 0, kdmax = 0, nu = 0, lift = 0;
             lua_createtable(L, r->naxle, 0);
             for (int a = 0; a < r->naxle; a++) {
@@ -392,7 +390,7 @@ static int fleet_l_run(lua_State *L)
                 lua_rawseti(L, -2, a + 1);
             }
             lua_setfield(L, -2, "axle_dlc");
-            setnum(L, "dlc", dlc); setnum(L, "kdmax", kdmax); setnum(L, "nu", nu); setnum(L, "liftoff", lift);
+            vrsh_setnum(L, "dlc", dlc); vrsh_setnum(L, "kdmax", kdmax); vrsh_setnum(L, "nu", nu); vrsh_setnum(L, "liftoff", lift);
             lua_rawseti(L, tpass, (lua_Integer)p + 1);
             if (f->nkeep < KEEP) { f->keep[f->nkeep++] = f->pass[i]; memset(&f->pass[i], 0, sizeof f->pass[i]); }
         }
@@ -411,7 +409,7 @@ static int fleet_l_run(lua_State *L)
     int res = lua_gettop(L);
     lua_pushvalue(L, tpass); lua_setfield(L, res, "passes");
     lua_pushinteger(L, (lua_Integer)n); lua_setfield(L, res, "npasses");
-    setnum(L, "dx", dx);
+    vrsh_setnum(L, "dx", dx);
     /* full coverage: the bins every tyre of every pass crossed */
     long full[2] = { 0, 0 };
     for (int tr = 0; tr < 2; tr++)
@@ -455,14 +453,14 @@ static int fleet_l_run(lua_State *L)
         lua_pop(L, 1);                                /* w */
         lua_setfield(L, -3, "weighted");
         lua_setfield(L, -2, "aggregate");
-        setnum(L, "weighted_p95", p95);
-        setnum(L, "weighted_max", maxw);
-        setnum(L, "nu", sumw / (double)nv);
-        setnum(L, "concentration", p95 / (sumw / (double)nv));
+        vrsh_setnum(L, "weighted_p95", p95);
+        vrsh_setnum(L, "weighted_max", maxw);
+        vrsh_setnum(L, "nu", sumw / (double)nv);
+        vrsh_setnum(L, "concentration", p95 / (sumw / (double)nv));
         nu_all += 0.5 * sumw / (double)nv;
         lua_setfield(L, res, tname[tr]);
     }
-    setnum(L, "nu", nu_all);
+    vrsh_setnum(L, "nu", nu_all);
     /* spatial repeatability among the first passes: the correlation of their
      * aggregate force along each track, averaged over the two tracks */
     int K = f->nkeep;
@@ -492,7 +490,7 @@ static int fleet_l_run(lua_State *L)
         lua_rawseti(L, -2, a + 1);
     }
     lua_setfield(L, -2, "matrix");
-    setnum(L, "mean", mcount ? msum / (double)mcount : NAN);
+    vrsh_setnum(L, "mean", mcount ? msum / (double)mcount : NAN);
     lua_pushinteger(L, mcount); lua_setfield(L, -2, "pairs");
     lua_pushinteger(L, K); lua_setfield(L, -2, "of_passes");
     lua_createtable(L, f->nveh, 0);

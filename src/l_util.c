@@ -133,6 +133,21 @@ double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double 
     return v;
 }
 
+lua_Integer vrsh_optint(lua_State *L, int t, const char *fn, const char *key, lua_Integer def,
+                        lua_Integer lo, lua_Integer hi)
+{
+    int ty = t ? vrsh_optfield(L, t, key) : (lua_pushnil(L), LUA_TNIL);
+    if (ty == LUA_TNIL) { lua_pop(L, 1); return def; }
+    int isint;
+    lua_Integer v = lua_tointegerx(L, -1, &isint);
+    if (!isint || v < lo || v > hi) {
+        const char *got = ty == LUA_TNUMBER ? luaL_tolstring(L, -1, NULL) : luaL_typename(L, -1);
+        return luaL_error(L, "%s: option '%s' must be an integer in %I..%I (got %s)", fn, key, lo, hi, got);
+    }
+    lua_pop(L, 1);
+    return v;
+}
+
 int vrsh_optbool(lua_State *L, int t, const char *fn, const char *key, int def)
 {
     int ty = t ? vrsh_optfield(L, t, key) : (lua_pushnil(L), LUA_TNIL);

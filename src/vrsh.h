@@ -89,6 +89,10 @@ void vrsh_checknum(lua_State *L, const char *fn, const char *key, double v, doub
 double vrsh_optnum(lua_State *L, int t, const char *fn, const char *key, double def,
                    double lo, int rule, double hi, const char *unit);
 int vrsh_optchoice(lua_State *L, int t, const char *fn, const char *key, const char *def, const char *const list[]);
+/* optint: a whole number in lo..hi (def when absent), else "<fn>: option
+ * 'k' must be an integer in 1..1024 (got 0.5)" */
+lua_Integer vrsh_optint(lua_State *L, int t, const char *fn, const char *key, lua_Integer def,
+                        lua_Integer lo, lua_Integer hi);
 /* optbool: true or false (def when absent), else "<fn>: option 'k' must be
  * true or false (got number)" */
 int vrsh_optbool(lua_State *L, int t, const char *fn, const char *key, int def);

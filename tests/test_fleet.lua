@@ -109,6 +109,8 @@ test("fleet.run: errors, csv written whole, plots", function()
   fails("fleet.run: give option 'vehicles'", fleet.run, { road = r })
   fails("fleet.run: vehicles%[2%] must be a truck %(got number%)", fleet.run, { road = r, vehicles = { t, 5 } })
   fails("fleet.run: unknown option 'pases'", fleet.run, { road = r, vehicles = { t }, pases = 3 })
+  fails("fleet.run: option 'workers' must be an integer in 1%.%.1024 %(got 1%.5%)", fleet.run, { road = r, vehicles = { t }, workers = 1.5 })
+  fails("fleet.run: option 'lanes' must be true or false %(got string%)", fleet.run, { road = r, vehicles = { t }, lanes = "yes" })
   fails("fleet.run: option 'passes' must be between 1 and", fleet.run, { road = r, vehicles = { t }, passes = 0 })
   fails("fleet.run: mix%[1%].share must be a number > 0", fleet.run, { road = r, mix = { { truck = t, share = -1 } } })
   fails("fleet.run: pass 1: the warm%-up %([%d.]+ s", fleet.run,
