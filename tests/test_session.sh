@@ -295,7 +295,7 @@ if [ -z "${SKIP_SLOW:-}" ]; then
     check "a long simulate() shows a progress bar" 'simulate \(s\) \[[#.]+\] +[0-9]+/4000' 12
     wait_prompt
     type_line 'long.duration'
-    check "the run completes after its bar" '^4000\.0$' 30
+    check "the run completes after its bar" '^4000\.0$' 120   # the 4000 s run takes most of a minute under ASan on a slow machine
 fi
 
 # a sweep's progress bar stays as it was when Ctrl-C stops it, and the one
