@@ -213,6 +213,21 @@ int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *
     return SIM_OK;
 }
 
+int sim_rk4_needs(const SimRun *s)
+{
+    if (!sim_rk4_due(s)) return 0;
+    const double t = s->t, eps = s->eps;
+    /* a sample off the step grid is reached by a partial step from y with
+     * k1: the first due one when it is past t, or a second one in the step
+     * (the same comparisons as sim_rk4_samples' loop) */
+    double next = (double)(s->j + 1) * s->res->out_dt;
+    if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
+        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1;
+    /* one sample on the grid: take_sample reads y for the record and the
+     * sample callback, k1 for the points' accelerations */
+    return SIM_NEED_ANY | (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+}
+
 int sim_rk4_stepped(SimRun *s, const double *y)
 {
     s->t = sim_rk4_next_t(s);

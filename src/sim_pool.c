@@ -166,10 +166,12 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             Slot *sl = &w->slot[l];
             if (sl->job == NONE) continue;
             if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
-            int over = sl->s.j > sl->s.j1, st = SIM_OK;
-            if (sim_rk4_due(&sl->s)) {
+            int over = sl->s.j > sl->s.j1, st = SIM_OK, need = sim_rk4_needs(&sl->s);
+            if (need) {
+                /* a lane's values are copied out only where the sample reads them */
                 double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-                for (int i = 0; i < N; i++) { y[i] = w->y[i][l]; k1[i] = w->k1[i][l]; }
+                if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+                if (need & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
                 for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
                 for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
                 st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);

@@ -58,6 +58,11 @@ int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *
 static inline double sim_rk4_next_t(const SimRun *s) { return (double)(s->k + 1) * s->dt; }
 /* 1 when sim_rk4_samples has a sample to take at this t */
 static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts < s->t + s->dt - s->eps; }
+/* what sim_rk4_samples reads at this t besides FT and D: SIM_NEED_Y (the
+ * state), SIM_NEED_K1 (its derivative); SIM_NEED_ANY alone when a sample is
+ * due that needs neither; 0 when no sample is due */
+enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4 };
+int sim_rk4_needs(const SimRun *s);
 /* y NULL: the caller has checked that every coordinate is finite and within
  * the blow-up limit */
 int sim_rk4_stepped(SimRun *s, const double *y);
