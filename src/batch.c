@@ -14,7 +14,6 @@ struct Batch {
     BatchFn fn;
     void *ctx;
     size_t njobs;
-    const size_t *order;     /* hand-out order (a permutation), NULL: 0, 1, ... */
     int nthreads;
     pthread_t *threads;
     pthread_mutex_t mu;
@@ -42,11 +41,10 @@ static void *worker(void *arg)
     for (;;) {
         if (b->stop || b->next >= b->njobs) break;
         if (vrsh_interrupted()) { b->stop = 1; break; }
-        size_t k = b->next++;
-        size_t i = b->order ? b->order[k] : k;
+        size_t i = b->next++;
         /* after a failure only jobs below it still run: then the failure
          * reported is the lowest failing index, the one a serial run stops
-         * at, whatever the order and the number of threads */
+         * at, whatever the number of threads */
         if (i > b->failed) continue;
         pthread_mutex_unlock(&b->mu);
         int rc = b->fn(b->ctx, i);
@@ -63,16 +61,11 @@ static void *worker(void *arg)
 
 Batch *batch_start(size_t njobs, int workers, BatchFn fn, void *ctx)
 {
-    return batch_start_ordered(njobs, workers, fn, ctx, NULL);
-}
-
-Batch *batch_start_ordered(size_t njobs, int workers, BatchFn fn, void *ctx, const size_t *order)
-{
     Batch *b = calloc(1, sizeof *b);
     if (!b) { errno = ENOMEM; return NULL; }
     if (workers <= 0) workers = batch_cpus();
     if ((size_t)workers > njobs) workers = njobs > 0 ? (int)njobs : 1;
-    b->fn = fn; b->ctx = ctx; b->njobs = njobs; b->failed = njobs; b->order = order;
+    b->fn = fn; b->ctx = ctx; b->njobs = njobs; b->failed = njobs;
     b->threads = calloc((size_t)workers, sizeof *b->threads);
     if (!b->threads) { free(b); errno = ENOMEM; return NULL; }
     if (pthread_mutex_init(&b->mu, NULL) != 0) { free(b->threads); free(b); errno = ENOMEM; return NULL; }

@@ -23,12 +23,6 @@ typedef struct Batch Batch;
  * threads block all signals, so Ctrl-C is handled by the caller's thread. */
 Batch *batch_start(size_t njobs, int workers, BatchFn fn, void *ctx);
 
-/* The same, handing the jobs out in the order order[0], order[1], ... (a
- * permutation of 0..njobs-1 that must live until batch_finish), e.g. the
- * longest first so that no long job is left running alone at the end.
- * Results and the failure reported do not depend on the order. */
-Batch *batch_start_ordered(size_t njobs, int workers, BatchFn fn, void *ctx, const size_t *order);
-
 /* Wait until the batch is over or `timeout` seconds have passed (0: just
  * poll).  *done (may be NULL) receives the number of finished jobs.
  * Returns 1 when every worker has stopped (all jobs done, or the batch was

@@ -88,7 +88,7 @@ LANES_INLINE void rhs(const LaneModel *lm, const LaneRoad *in, const vlane *rest
     const int n = v->ndof;
     const vlane *q = y, *w = y + n;
     vlane SR[2 * (VEH_MAXLINK + VEH_MAXTYRE) + 1], dl[VEH_MAXLINK];
-    const unsigned char *fric = (const unsigned char *)(lm->inv_mass + n);
+    const unsigned char *fric = lm->fric;
 
     for (int k = 0; k < v->nlunit; k++) {
         const VehUnit *U = &v->lu[k];
@@ -224,6 +224,7 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     lm->tu = lm->lu + layout->nlunit;
     lm->g = (vlane *)(void *)(lm->tu + layout->ntunit);
     lm->inv_mass = lm->g + lm->ng;
+    lm->fric = (unsigned char *)(lm->inv_mass + layout->ndof);
     for (int l = 0; l < LANES; l++) lanemodel_set(lm, l, NULL);
     return 0;
 }
@@ -260,22 +261,24 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m)
     }
     for (int i = 0; i < v->ndof; i++) lm->inv_mass[i][l] = v->inv_mass[i];
     /* a unit needs the friction arm when any lane has friction there */
-    unsigned char *fric = (unsigned char *)(lm->inv_mass + v->ndof);
     for (int k = 0; k < v->nlunit; k++) {
-        fric[k] = 0;
-        for (int j = 0; j < LANES; j++) fric[k] |= lm->lu[k].fr[j] != 0.0;
+        lm->fric[k] = 0;
+        for (int j = 0; j < LANES; j++) lm->fric[k] |= lm->lu[k].fr[j] != 0.0;
+    }
+}
+
+void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in)
+{
+    const int nt = lm->layout->ntyre;
+    ModelRoad r;
+    if (lm->m[l]) model_road(lm->m[l], t, &r);
+    for (int k = 0; k < nt; k++) {
+        in->r[k][l] = lm->m[l] ? r.r[k] : 0.0;
+        in->rd[k][l] = lm->m[l] ? r.rd[k] : 0.0;
     }
 }
 
 void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
 {
-    const int nt = lm->layout->ntyre;
-    for (int l = 0; l < LANES; l++) {
-        ModelRoad r;
-        if (lm->m[l]) model_road(lm->m[l], t[l], &r);
-        for (int k = 0; k < nt; k++) {
-            in->r[k][l] = lm->m[l] ? r.r[k] : 0.0;
-            in->rd[k][l] = lm->m[l] ? r.rd[k] : 0.0;
-        }
-    }
+    for (int l = 0; l < LANES; l++) lanes_road_lane(lm, l, t[l], in);
 }

@@ -29,6 +29,7 @@ typedef struct LaneModel {
     LaneUnit *lu, *tu;       /* link units, tyre units */
     vlane *g;                /* gather coefficients (gpcoef or gcoef) */
     vlane *inv_mass;         /* per DOF (the unpadded gather only) */
+    unsigned char *fric;     /* per link unit: 1 when any lane has friction there */
     void *mem;
 } LaneModel;
 
@@ -50,8 +51,9 @@ void lanemodel_free(LaneModel *lm);
 void lanemodel_set(LaneModel *lm, int l, const Model *m);
 
 /* The road under every tyre of every busy lane at its own time t[l]
- * (model_road's values); idle lanes get 0. */
+ * (model_road's values); idle lanes get 0.  lanes_road_lane: lane l only. */
 void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in);
+void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in);
 
 /* model_rhs_road for every lane; FT and D may be NULL. */
 void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict dy,

@@ -30,7 +30,7 @@ struct SimPool {
     pthread_mutex_t mu;
     int stop;
     size_t done;
-    size_t failed;            /* lowest failed job index; SIZE_MAX: none */
+    size_t failed;            /* lowest failed job index; NONE: none */
     Batch *b;
 };
 
@@ -96,13 +96,6 @@ typedef struct Lanes {
     LaneRoad road[2], mid;
 } Lanes;
 
-static void lane_road(LaneRoad *in, int l, const Model *m, double t, int ntyre)
-{
-    ModelRoad r;
-    model_road(m, t, &r);
-    for (int k = 0; k < ntyre; k++) { in->r[k][l] = r.r[k]; in->rd[k][l] = r.rd[k]; }
-}
-
 static void lane_idle(Lanes *w, int l)
 {
     w->slot[l].job = NONE;
@@ -118,22 +111,21 @@ static void lane_end(SimPool *p, Lanes *w, int l, int st)
     lane_idle(w, l);
 }
 
-/* put job i into lane l: begun, at its initial state and road; 0, or -1
- * when the job ended at once (a bad option) */
-static int lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
+/* put job i into lane l: begun, at its initial state and road; a job that
+ * ends at once (a bad option) leaves the lane idle */
+static void lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
 {
     SimJob *j = &p->jobs[i];
     Slot *sl = &w->slot[l];
     int st = sim_begin(&sl->s, j->veh, j->road, &j->opts, j->res, j->err, sizeof j->err);
-    if (st != SIM_OK) { ended(p, i, st); return -1; }
+    if (st != SIM_OK) { ended(p, i, st); return; }
     double y[VEH_MAXSTATE];
     sim_rk4_start(&sl->s, y);
     lanemodel_set(&w->lm, l, &sl->s.m);
     for (int k = 0; k < sl->s.n; k++) w->y[k][l] = y[k];
-    lane_road(now, l, &sl->s.m, sl->s.t, w->lm.layout->ntyre);
+    lanes_road_lane(&w->lm, l, sl->s.t, now);
     sl->job = i;
     sl->need_k1 = 1;
-    return 0;
 }
 
 /* Run class c in lanes until it is spent and its lanes are empty. */
@@ -203,7 +195,7 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             if (sl->job == NONE) continue;
             sl->s.res->nrhs += 3;
             /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
-            if (tn[l] != te[l]) lane_road(now, l, &sl->s.m, tn[l], nt);
+            if (tn[l] != te[l]) lanes_road_lane(&w->lm, l, tn[l], now);
             double y[VEH_MAXSTATE];
             if (bad[l]) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
             int st = sim_rk4_stepped(&sl->s, bad[l] ? y : NULL);
@@ -218,22 +210,16 @@ static int worker(void *ctx, size_t k)
     (void)k;
     SimPool *p = ctx;
     Lanes *w = NULL;
-    const Vehicle *layout = NULL;
     if (p->lanes > 1 && posix_memalign((void **)&w, 64, sizeof *w) != 0) w = NULL;
     for (;;) {
         size_t c = NONE, i = take(p, &c);
         if (i == NONE) break;
         SimJob *j = &p->jobs[i];
-        if (!w || j->opts.method != SIM_RK4) { run_one(p, i); continue; }
-        if (layout != j->veh) {
-            if (layout) lanemodel_free(&w->lm);
-            layout = NULL;
-            if (lanemodel_init(&w->lm, j->veh) != 0) { run_one(p, i); continue; }
-            layout = j->veh;
-        }
+        /* a class's lanes take their indices from its first job's vehicle */
+        if (!w || j->opts.method != SIM_RK4 || lanemodel_init(&w->lm, j->veh) != 0) { run_one(p, i); continue; }
         run_lanes(p, w, c, i);
+        lanemodel_free(&w->lm);
     }
-    if (layout) lanemodel_free(&w->lm);
     free(w);
     return 0;
 }

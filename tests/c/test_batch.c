@@ -1,7 +1,7 @@
 /* test_batch.c — the worker-thread batch (src/batch.c): results identical to
  * the serial run for any thread count (synthetic jobs and real sim_run jobs
- * on a shared truck and road), the lowest failing job reported whatever the
- * order, progress through batch_wait, and Ctrl-C (vrsh_interrupt_flag set
+ * on a shared truck and road), the lowest failing job reported, progress
+ * through batch_wait, and Ctrl-C (vrsh_interrupt_flag set
  * from another thread) stopping a batch cleanly. */
 #include "ctest.h"
 #include "paper.h"
@@ -76,32 +76,6 @@ static int nap_job(void *ctx, size_t i)
     nanosleep(&d, NULL);
     __atomic_fetch_add(&runs[i], 1, __ATOMIC_RELAXED);
     return 0;
-}
-
-TEST(hand_out_order_changes_nothing_but_the_order)
-{
-    enum { N = 150 };
-    static double ref[N], out[N];
-    static int runs[N];
-    static size_t order[N];
-    size_t f;
-    CHECK(synth_run(N, 1, ref, runs, 0, &f) == BATCH_OK, "serial");
-    for (size_t i = 0; i < N; i++) order[i] = N - 1 - i;          /* reversed */
-    for (int w = 1; w <= 3; w++) {
-        memset(runs, 0, sizeof runs);
-        memset(out, 0, sizeof out);
-        Synth s = { N, out, runs, 0 };
-        Batch *b = batch_start_ordered(N, w, synth_job, &s, order);
-        CHECK(b != NULL && batch_finish(b, &f) == BATCH_OK, "%d workers, reversed", w);
-        CHECK(memcmp(ref, out, sizeof ref) == 0, "%d workers: results depend on the order", w);
-        /* failures at 37, 74, 111, 148: reversed, 148 fails first, yet 37 is reported */
-        memset(runs, 0, sizeof runs);
-        Synth sf = { N, out, runs, 37 };
-        b = batch_start_ordered(N, w, synth_job, &sf, order);
-        int st = b ? batch_finish(b, &f) : -99;
-        CHECK(st == 137 && f == 37, "%d workers: status %d at %zu, expected 137 at 37", w, st, f);
-        for (int i = 0; i <= 37; i++) CHECK(runs[i] == 1, "%d workers: job %d ran %d times", w, i, runs[i]);
-    }
 }
 
 TEST(progress_polled_from_the_callers_thread)
@@ -333,7 +307,6 @@ int main(void)
 {
     RUN(synthetic_results_identical_for_1_2_5_workers);
     RUN(lowest_failing_job_reported_whatever_the_thread_count);
-    RUN(hand_out_order_changes_nothing_but_the_order);
     RUN(progress_polled_from_the_callers_thread);
     RUN(interrupt_stops_the_batch_and_joins_every_thread);
     RUN(cancel_stops_handing_out);

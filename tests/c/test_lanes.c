@@ -277,13 +277,16 @@ TEST(pool_reports_the_lowest_failing_job)
     for (int k = 0; k < 3; k++) road[k] = random_road(0.02, err, sizeof err);
     for (int k = 0; k < 5; k++) if (!veh[k]) { CHECK(0, "%s", err); return; }
     SimJob job[NJOB];
-    for (int w = 1; w <= 2; w++) {
+    size_t reversed[NJOB];
+    for (int i = 0; i < NJOB; i++) reversed[i] = (size_t)(NJOB - 1 - i);
+    for (int w = 1; w <= 4; w++) {
+        /* in order and reversed: 17 fails first when reversed, yet 8 is reported */
         mixed_jobs(job, veh, road, NULL);
         job[17].opts.dt = 1.0;                          /* past the RK4 limit */
         job[8].opts.speed = -1.0;                       /* not a speed */
         size_t failed = 0;
-        int st = sim_pool_run(job, NULL, NJOB, w, LANES, &failed);
-        CHECK(st == SIM_EINVAL && failed == 8, "workers %d: status %d, failed job %zu (%s)", w, st, failed,
+        int st = sim_pool_run(job, w > 2 ? reversed : NULL, NJOB, (w - 1) % 2 + 1, LANES, &failed);
+        CHECK(st == SIM_EINVAL && failed == 8, "run %d: status %d, failed job %zu (%s)", w, st, failed,
               failed < NJOB ? job[failed].err : "");
         CHECK(strstr(job[8].err, "speed") != NULL, "the message names the option: %s", job[8].err);
         for (int i = 0; i < 8; i++) CHECK(job[i].status == SIM_OK, "job %d below the failure ran: %s", i, job[i].err);
