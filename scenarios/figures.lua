@@ -309,7 +309,7 @@ function M.kdmin_length(cfg)
     for seed = 1, f.seeds do jobs[#jobs + 1] = { level = c, seed = seed, spec = P.class_spec(c:sub(1, 1),
       c:find("lower") and "lower" or "mean") } end
   end
-  local per = cfg.workers or 2
+  local per = 4 * (cfg.workers or P.cores())
   for first = 1, #jobs, per do
     local batch, meta = {}, {}
     for k = first, math.min(first + per - 1, #jobs) do
@@ -321,33 +321,28 @@ function M.kdmin_length(cfg)
     local res = simulate_batch(batch, { workers = cfg.workers, label = "record length" })
     for i, r in ipairs(res) do
       local c = meta[i].level
-      local ratio = {}
-      for _, a in ipairs { 2, 3 } do
-        local L, R, Fs = r:series("F" .. a .. "L"), r:series("F" .. a .. "R"), r.axles[a].Fs
-        local q = {}
-        for k = 1, #L do q[k] = (L[k] + R[k]) / Fs end
-        ratio[a] = q
-      end
-      -- minima of blocks of the shortest window, then of windows of whole blocks
-      local n = #ratio[2]
+      -- (F_aL + F_aR) / Fs_a of axles 2 and 3, the smaller of the two, in one
+      -- pass: its minimum over the whole record (tail included) and over
+      -- blocks of the shortest window
+      local L2, R2, Fs2 = r:series("F2L"), r:series("F2R"), r.axles[2].Fs
+      local L3, R3, Fs3 = r:series("F3L"), r:series("F3R"), r.axles[3].Fs
+      local n = #L2
       local per_m = n / (f.speed / 3.6 * (r.t_last - r.t_first))   -- samples per metre
       local bw = math.max(1, math.floor(f.windows[1] * per_m + 0.5))
+      local nblocks = n // bw
       local blocks = {}
-      local q2, q3 = ratio[2], ratio[3]
-      local whole = math.huge                                       -- the whole record, tail included
+      local whole, m, inb, nb = math.huge, math.huge, 0, 0
       for k = 1, n do
-        local x = q2[k] < q3[k] and q2[k] or q3[k]
+        local q2, q3 = (L2[k] + R2[k]) / Fs2, (L3[k] + R3[k]) / Fs3
+        local x = q2 < q3 and q2 or q3
         if x < whole then whole = x end
+        if nb < nblocks then
+          if x < m then m = x end
+          inb = inb + 1
+          if inb == bw then nb = nb + 1; blocks[nb], m, inb = m, math.huge, 0 end
+        end
       end
       wmin[c] = wmin[c] + whole
-      for b = 0, n // bw - 1 do
-        local m = math.huge
-        for k = b * bw + 1, (b + 1) * bw do
-          local x = q2[k] < q3[k] and q2[k] or q3[k]
-          if x < m then m = x end
-        end
-        blocks[b + 1] = m
-      end
       for _, Lw in ipairs(f.windows) do
         local nb = math.floor(Lw / f.windows[1] + 0.5)
         local nw = #blocks // nb
