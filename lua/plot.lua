@@ -62,23 +62,31 @@ local function check_size(fname, opt, kind)
   return v
 end
 
+-- whether M.gnuplot can be run: a path is looked at each time; a name on
+-- PATH is looked up once (a shell each time cost about 5 ms a plot)
+local found = {}
 local function gnuplot_available()
   local prog = M.gnuplot
   if prog:find("/") then
     local f = io.open(prog, "rb"); if f then f:close(); return true end
     return false
   end
-  return os.execute("command -v " .. shq(prog) .. " >/dev/null 2>&1") == true
+  if found[prog] == nil then found[prog] = os.execute("command -v " .. shq(prog) .. " >/dev/null 2>&1") == true end
+  return found[prog]
 end
 
--- run(fname, body, kind, file, size) — body: the gnuplot lines after set
--- terminal/output.  Returns the file name, or the dumb text.
-local function run(fname, body, kind, file, size)
+-- start(fname, body, kind, file, size) — body: the gnuplot lines after set
+-- terminal/output.  Writes the script and starts gnuplot on it without
+-- waiting (io.popen), so that several outputs can be drawn side by side;
+-- finish(job) waits for it and returns the file name, or the dumb text.
+-- Errors are raised at level lvl (default 3: the caller of the plot function).
+local function start(fname, body, kind, file, size, lvl)
+  lvl = lvl or 3
   -- on a cluster only rank 0 plots (vrsh-lua(7), RUNNING ON A CLUSTER)
   local v = rawget(_G, "vrsh")
-  if v and v.rank and v.rank() ~= 0 then return kind == "dumb" and "" or file end
+  if v and v.rank and v.rank() ~= 0 then return { done = kind == "dumb" and "" or file } end
   if not gnuplot_available() then
-    error(fmt("%s: gnuplot not found (looked for '%s' on PATH); install gnuplot (Debian: gnuplot-nox) to plot", fname, M.gnuplot), 3)
+    error(fmt("%s: gnuplot not found (looked for '%s' on PATH); install gnuplot (Debian: gnuplot-nox) to plot", fname, M.gnuplot), lvl)
   end
   local script = os.tmpname()
   local target, out
@@ -92,7 +100,7 @@ local function run(fname, body, kind, file, size)
     local tf, terr = io.open(target, "wb")
     if not tf then
       if terr:sub(1, #target + 2) == target .. ": " then terr = terr:sub(#target + 3) end
-      error(fmt("%s: cannot write '%s': %s", fname, file, terr), 3)
+      error(fmt("%s: cannot write '%s': %s", fname, file, terr), lvl)
     end
     tf:close()
   end
@@ -107,19 +115,32 @@ local function run(fname, body, kind, file, size)
   if not wok or not cok then            -- a full disk: gnuplot would draw half the data
     os.remove(script)
     if kind ~= "dumb" then os.remove(target) end
-    error(fmt("%s: cannot write the gnuplot script %s: %s", fname, script, tostring(werr or cerr)), 3)
+    error(fmt("%s: cannot write the gnuplot script %s: %s", fname, script, tostring(werr or cerr)), lvl)
   end
   local errf = os.tmpname()
-  local ok, how, code = os.execute(shq(M.gnuplot) .. " " .. shq(script) .. " </dev/null >/dev/null 2>" .. shq(errf))
-  local err = readall(errf) or ""
-  os.remove(script); os.remove(errf)
+  local pipe, perr = io.popen(shq(M.gnuplot) .. " " .. shq(script) .. " </dev/null >/dev/null 2>" .. shq(errf), "r")
+  if not pipe then
+    os.remove(script); os.remove(errf)
+    if kind ~= "dumb" then os.remove(target) end
+    error(fmt("%s: cannot run gnuplot: %s", fname, tostring(perr)), lvl)
+  end
+  return { fname = fname, kind = kind, file = file, target = target, out = out, script = script, errf = errf,
+           pipe = pipe, lvl = lvl }
+end
+
+local function wait(job)
+  if job.done then return job.done end
+  local fname, kind, file, target, out = job.fname, job.kind, job.file, job.target, job.out
+  local ok, how, code = job.pipe:close()
+  local err = readall(job.errf) or ""
+  os.remove(job.script); os.remove(job.errf)
   if not ok then
     os.remove(target)
     if how == "exit" and code == 127 then
-      error(fmt("%s: gnuplot not found (cannot run '%s'); install gnuplot (Debian: gnuplot-nox) to plot", fname, M.gnuplot), 3)
+      error(fmt("%s: gnuplot not found (cannot run '%s'); install gnuplot (Debian: gnuplot-nox) to plot", fname, M.gnuplot), job.lvl)
     end
     err = err:gsub("%s+$", ""):gsub("^%s+", "")
-    error(fmt("%s: gnuplot failed (%s %s)%s", fname, tostring(how), tostring(code), err ~= "" and (": " .. err) or ""), 3)
+    error(fmt("%s: gnuplot failed (%s %s)%s", fname, tostring(how), tostring(code), err ~= "" and (": " .. err) or ""), job.lvl)
   end
   if kind == "dumb" then
     local s = readall(out) or ""
@@ -138,14 +159,60 @@ local function run(fname, body, kind, file, size)
   if not whole then
     os.remove(target)
     err = err:gsub("%s+$", ""):gsub("^%s+", "")
-    error(fmt("%s: cannot write '%s': gnuplot's output is missing or incomplete (disk full?)%s", fname, file, err ~= "" and (" (" .. err .. ")") or ""), 3)
+    error(fmt("%s: cannot write '%s': gnuplot's output is missing or incomplete (disk full?)%s", fname, file, err ~= "" and (" (" .. err .. ")") or ""), job.lvl)
   end
+  return job
+end
+
+-- the checked output into place (a file kind's job from wait)
+local function commit(job)
+  local target, file = job.target, job.file
   local rok, rerr = os.rename(target, file)
   if not rok then
     os.remove(target)
-    error(fmt("%s: cannot write '%s': %s", fname, file, tostring(rerr)), 3)
+    error(fmt("%s: cannot write '%s': %s", job.fname, file, tostring(rerr)), job.lvl)
   end
   return file
+end
+
+local function finish(job)
+  local r = wait(job)
+  if type(r) == "table" then return commit(r) end
+  return r
+end
+
+-- the same plot into several files: every gnuplot started, then each waited
+-- for and checked (all of them, and cleaned up, even when one fails); the
+-- files are put in place only when every one was drawn whole, else the
+-- first error is raised and none is replaced.  Returns the list of names.
+local function draw_all(fname, body, kinds, files, size)
+  local jobs, first = {}, nil
+  for i = 1, #files do
+    -- level 5: past pcall, draw_all and plot.curves, the caller's line
+    local ok, j = pcall(start, fname, body, kinds[i], files[i], size, 5)
+    if not ok then first = j; break end
+    jobs[#jobs + 1] = j
+  end
+  local checked = {}
+  for i, j in ipairs(jobs) do
+    local ok, r = pcall(wait, j)
+    if ok then checked[i] = r elseif not first then first = r end
+  end
+  -- all or none: no file is replaced unless every one was drawn whole
+  if first then
+    for _, j in pairs(checked) do if type(j) == "table" then os.remove(j.target) end end
+    error(first, 0)
+  end
+  local out = {}
+  for i, j in ipairs(checked) do
+    if type(j) ~= "table" then out[i] = j
+    else
+      local ok, r = pcall(commit, j)
+      if ok then out[i] = r else first = first or r end
+    end
+  end
+  if first then error(first, 0) end
+  return out
 end
 
 -- common decorations: title, labels, ranges, log axes, key, grid
@@ -257,7 +324,21 @@ function M.curves(o)
   local fname = "plot.curves"
   if type(o) ~= "table" then error(fmt("%s: argument must be a table of options (got %s)", fname, type(o)), 2) end
   check_options(fname, o, known_curves)
-  local kind = output_kind(fname, o.file)
+  -- file: one name, or a list of names (the same plot in each, drawn side by side)
+  local files, kinds = {}, {}
+  if type(o.file) == "table" then
+    if #o.file == 0 then error(fmt("%s: option 'file' is an empty list (give names ending in .png or .svg)", fname), 2) end
+    for i, f in ipairs(o.file) do
+      local k = output_kind(fname, f)
+      for j = 1, i - 1 do
+        if files[j] == f then error(fmt("%s: option 'file' names '%s' twice", fname, f), 2) end
+      end
+      files[i], kinds[i] = f, k
+    end
+  else
+    files[1], kinds[1] = o.file, output_kind(fname, o.file)
+  end
+  local kind = kinds[1]
   local size = check_size(fname, o.size, kind)
   local style = o.style or "linespoints"
   if not styles[style] then
@@ -315,7 +396,9 @@ function M.curves(o)
     plots[#plots + 1] = fmt("%s with lines dashtype 2 lc rgb 'gray40' %s", num(y), t)
   end
   body[#body + 1] = "plot " .. concat(plots, ", \\\n     ")
-  local r = run(fname, concat(body, "\n"), kind, o.file, size)
+  local text = concat(body, "\n")
+  if type(o.file) == "table" then return draw_all(fname, text, kinds, files, size) end
+  local r = finish(start(fname, text, kind, o.file, size))
   if kind == "dumb" and o.print ~= false then
     io.write(r, r:sub(-1) == "\n" and "" or "\n"); io.stdout:flush()
     return                                   -- nothing, so the session prints nothing after it
@@ -400,6 +483,9 @@ function M.frf(o)
   end
   if #o == 0 then error(fmt("%s: give at least one truck: plot.frf{t, speed = 72}", fname), 2) end
   if type(o.speed) ~= "number" then error(fmt("%s: option 'speed' (km/h) is required", fname), 2) end
+  if o.file ~= nil and type(o.file) ~= "string" then   -- (the phase file's name is made from it)
+    error(fmt("%s: option 'file' must be a file name ending in .png or .svg (got %s)", fname, got(o.file)), 2)
+  end
   local output = o.output or "axles"
   local mag, ph = {}, {}
   for i, t in ipairs(o) do
@@ -444,7 +530,7 @@ function M.fleet(o)
   return require("vrsh.fleet_result").plot(o, function(body, file, size, title)
     local kind = output_kind("plot.fleet", file)
     local sz = check_size("plot.fleet", size, kind)
-    local r = run("plot.fleet", "set title " .. gpq(title) .. "\n" .. body, kind, file, sz)
+    local r = finish(start("plot.fleet", "set title " .. gpq(title) .. "\n" .. body, kind, file, sz))
     if kind == "dumb" then io.write(r); io.stdout:flush(); return nil end
     return r
   end)

@@ -170,23 +170,25 @@ function M.save(cfg, name, rows, columns, title, json, csv_columns)
 end
 
 -- scenario.plot(cfg, name, opts): plot.curves to DIR/name.EXT for each of
--- cfg.formats (size 900x560 unless opts.size); a missing or failing gnuplot
--- is reported on stderr and the scenario goes on (false).  Every file drawn
+-- cfg.formats, in one call (the formats are drawn side by side; size 900x560
+-- unless opts.size); a missing or failing gnuplot is reported on stderr and
+-- the scenario goes on (false).  Every file drawn
 -- is added to scenario.plotted.
 M.plotted = {}
 function M.plot(cfg, name, o)
-  for _, ext in ipairs(cfg.formats) do
-    local po = {}
-    for k, v in pairs(o) do po[k] = v end
-    po.file = cfg.dir .. "/" .. name .. "." .. ext
-    po.size = po.size or { 900, 560 }
-    local ok, err = pcall(plot.curves, po)
-    if not ok then
-      io.stderr:write(cfg.name or "scenario", ": no plot ", name, ".", ext, ": ", tostring(err), "\n")
-      return false
-    end
-    M.plotted[#M.plotted + 1] = po.file
+  local po, files = {}, {}
+  for k, v in pairs(o) do po[k] = v end
+  for i, ext in ipairs(cfg.formats) do files[i] = cfg.dir .. "/" .. name .. "." .. ext end
+  po.file = #files == 1 and files[1] or files      -- every format in one call: drawn side by side
+  po.size = po.size or { 900, 560 }
+  local ok, err = pcall(plot.curves, po)
+  if not ok then
+    local names = {}
+    for i, ext in ipairs(cfg.formats) do names[i] = name .. "." .. ext end
+    io.stderr:write(cfg.name or "scenario", ": no plot ", table.concat(names, ", "), ": ", tostring(err), "\n")
+    return false
   end
+  for _, f in ipairs(files) do M.plotted[#M.plotted + 1] = f end
   return true
 end
 

@@ -196,3 +196,33 @@ test("plot.series refuses an unknown option", function()
   local res = { series = function() return { 0, 1 } end }
   fails("plot.series: unknown option 'xlable' %(did you mean 'xlabel'%?%)", plot.series, res, { "F1L" }, { xlable = "s" })
 end)
+
+test("a list of files: the same plot in each, all or none", function()
+  local d = tmpdir()
+  local png, svg = d .. "/k.png", d .. "/k.svg"
+  local r = plot.curves { rows = rows, x = "speed", y = "kdmin", by = "class", file = { png, svg }, size = { 320, 200 } }
+  check(type(r) == "table" and r[1] == png and r[2] == svg, "returns the paths in order")
+  local p, s = readall(png), readall(svg)
+  check(p and p:sub(1, 8) == "\137PNG\r\n\26\n" and be32(p, 17) == 320 and be32(p, 21) == 200, "the PNG, 320x200")
+  -- the SVG is the one a single-file call draws (the same script but for the terminal)
+  local one = d .. "/one.svg"
+  plot.curves { rows = rows, x = "speed", y = "kdmin", by = "class", file = one, size = { 320, 200 } }
+  check(s and s == readall(one), "the SVG equals a single call's")
+  os.remove(one)
+  -- a list of one gives a list of one
+  local r1 = plot.curves { rows = rows, x = "speed", y = "kdmin", file = { svg } }
+  check(type(r1) == "table" and #r1 == 1 and r1[1] == svg, "a list of one")
+  -- one bad name: no file replaced, no temporary left, the error names the file
+  local before = readall(png)
+  local ok, err = pcall(plot.curves, { rows = rows, x = "speed", y = "kdmin", file = { png, d .. "/no/such/dir/k.svg" } })
+  check(not ok and err:find("cannot write '" .. d .. "/no/such/dir/k.svg'", 1, true), "error: %s", tostring(err))
+  check(readall(png) == before and listdir(d) == "k.png k.svg", "nothing replaced, no temporaries: %s", listdir(d))
+  -- gnuplot failing on every output: the old files stay
+  fails("plot.curves: gnuplot failed", plot.curves, { curves = { { x = { 1, 2 }, y = { 0 / 0, 0 / 0 } } }, file = { png, svg } })
+  check(readall(png) == before and listdir(d) == "k.png k.svg", "old files kept: %s", listdir(d))
+  fails("option 'file' is an empty list", plot.curves, { rows = rows, x = "speed", y = "kdmin", file = {} })
+  fails("names '" .. png:gsub("%p", "%%%0") .. "' twice", plot.curves, { rows = rows, x = "speed", y = "kdmin", file = { png, png } })
+  fails("must end in %.png or %.svg %(got 'k%.pdf'%)", plot.curves, { rows = rows, x = "speed", y = "kdmin", file = { png, "k.pdf" } })
+  fails("plot.frf: option 'file' must be a file name", plot.frf, { truck.new(), speed = 72, file = { png } })
+  os.execute('rm -rf "' .. d .. '"')
+end)
