@@ -92,9 +92,41 @@ typedef struct Slot {
 typedef struct Lanes {
     LaneModel lm;
     Slot slot[LANES];
-    vlane y[VEH_MAXSTATE], k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    vlane ybuf[2][VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    vlane *y, *yn;            /* the state and the next one: ybuf's two halves, swapped by a step */
     LaneRoad road[2], mid;
 } Lanes;
+
+/* the blow-up check of every lane at once: bit l set when a coordinate of
+ * lane l is past SIM_BLOWUP or NaN (|y| <= SIM_BLOWUP fails).  On x86-64
+ * two doubles at a time in SSE2 (the baseline), because GCC turns a compare
+ * of whole vlanes there into one scalar compare and select per element
+ * (callgrind: 2300 instructions a step for the paper truck, 12% of a batch) */
+#ifdef __SSE2__
+#include <emmintrin.h>
+typedef char blown_takes_four_lanes[LANES == 4 ? 1 : -1];
+static int blown(const vlane *y, int n)
+{
+    const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
+    __m128d ok0 = _mm_cmpeq_pd(lo, lo), ok1 = ok0;
+    for (int i = 0; i < n; i++) {
+        const double *v = (const double *)&y[i];
+        __m128d a = _mm_loadu_pd(v), b = _mm_loadu_pd(v + 2);
+        ok0 = _mm_and_pd(ok0, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
+        ok1 = _mm_and_pd(ok1, _mm_and_pd(_mm_cmpge_pd(b, lo), _mm_cmple_pd(b, hi)));
+    }
+    return ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
+}
+#else
+static int blown(const vlane *y, int n)
+{
+    vlane_mask ok = ~(vlane_mask){ 0 };
+    for (int i = 0; i < n; i++) ok &= (vlane_mask)(y[i] >= -SIM_BLOWUP) & (vlane_mask)(y[i] <= SIM_BLOWUP);
+    int bad = 0;
+    for (int l = 0; l < LANES; l++) bad |= (ok[l] == 0) << l;
+    return bad;
+}
+#endif
 
 static void lane_idle(Lanes *w, int l)
 {
@@ -133,6 +165,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
 {
     const int N = p->jobs[first].veh->nstate, nt = p->jobs[first].veh->ntyre;
     LaneRoad *now = &w->road[0], *end = &w->road[1];
+    w->y = w->ybuf[0];
+    w->yn = w->ybuf[1];
     for (int l = 0; l < LANES; l++) w->slot[l].job = NONE;
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
     memset(now, 0, sizeof *now);
@@ -184,11 +218,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         lanes_road(&w->lm, tm, &w->mid);
         lanes_road(&w->lm, te, end);
         lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
-        memcpy(w->y, w->yn, (size_t)N * sizeof w->y[0]);
-        /* the blow-up check of every lane at once: |y| <= SIM_BLOWUP, NaN fails */
-        vlane_mask ok = ~(vlane_mask){ 0 };
-        for (int i = 0; i < N; i++) ok &= (vlane_mask)(w->y[i] >= -SIM_BLOWUP) & (vlane_mask)(w->y[i] <= SIM_BLOWUP);
-        vlane_mask bad = ~ok;
+        vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
+        int bad = blown(w->y, N);
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
@@ -197,8 +228,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
             if (tn[l] != te[l]) lanes_road_lane(&w->lm, l, tn[l], now);
             double y[VEH_MAXSTATE];
-            if (bad[l]) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-            int st = sim_rk4_stepped(&sl->s, bad[l] ? y : NULL);
+            if (bad >> l & 1) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+            int st = sim_rk4_stepped(&sl->s, bad >> l & 1 ? y : NULL);
             if (st != SIM_OK) lane_end(p, w, l, st);
             else sl->need_k1 = 1;
         }
