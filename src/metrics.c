@@ -2,7 +2,10 @@
  * come from a histogram of F/F_S (bins METRICS_BIN wide, linear
  * interpolation inside a bin, so the error is below one bin); exact zeros are
  * a separate point mass so that a percentile inside the lift-off share is
- * exactly 0.  An axle's force is the sum of its tyres, mirror pairs first. */
+ * exactly 0.  An axle's force is the sum of its tyres, mirror pairs first.
+ * A sample's channels are independent of each other: on a CPU with AVX2
+ * four of them are updated at once, by the same IEEE operations on the same
+ * values as one at a time, so the results are identical. */
 #include "metrics.h"
 #include <math.h>
 #include <stdlib.h>
@@ -12,38 +15,58 @@ int metrics_init(Metrics *m, const Vehicle *v)
 {
     memset(m, 0, sizeof *m);
     m->veh = v;
-    int nc = v->ntyre + v->naxle, ns = v->nsusp;
+    int nc = v->ntyre + v->naxle, ns = v->nsusp, np = (nc + 3) / 4 * 4, nsp = (ns + 3) / 4 * 4, nu = v->ntunit;
     m->nchan = nc;
+    m->npad = np;
     m->nsusp = ns;
-    /* one block for the per-channel arrays */
-    size_t nd = (size_t)nc * 5 + (size_t)ns * 2 + (size_t)v->naxle;
-    double *blk = calloc(nd + 1, sizeof *blk);
-    size_t *cnt = calloc((size_t)nc * 2 + (size_t)ns + 1, sizeof *cnt);
-    m->hist = calloc((size_t)nc * METRICS_NBINS, sizeof *m->hist);
-    if (!blk || !cnt || !m->hist) { free(blk); free(cnt); free(m->hist); m->hist = NULL; return -1; }
-    m->Fs = blk; m->inv_bin_Fs = blk + nc; m->sumsq = blk + 2 * nc; m->min = blk + 3 * nc; m->max = blk + 4 * nc;
-    m->fd = blk + 5 * nc; m->dmax = m->fd + ns; m->axf = m->dmax + ns;
-    m->zeros = cnt; m->over = cnt + nc; m->bump = cnt + 2 * nc;
-    for (int c = 0; c < nc; c++) {
-        m->Fs[c] = c < v->ntyre ? v->tFS[c] : v->axle_FS[c - v->ntyre];
+    m->naxle = v->naxle;
+    m->ntyre = v->ntyre;
+    /* one block for the per-channel arrays: doubles, counts, the axles' plan */
+    size_t nd = (size_t)np * 5 + (size_t)nsp * 2, nn = (size_t)np * 2 + (size_t)nsp;
+    size_t ni = (size_t)v->naxle + 1 + (size_t)nu;
+    size_t bytes = nd * sizeof(double) + nn * sizeof(size_t) + ni * sizeof(int) + (size_t)nu + 1;
+    if (posix_memalign(&m->mem, 64, bytes) != 0) m->mem = NULL;
+    m->hist = calloc((size_t)np * METRICS_HROW, sizeof *m->hist);
+    if (!m->mem || !m->hist) { free(m->mem); free(m->hist); m->mem = NULL; m->hist = NULL; return -1; }
+    memset(m->mem, 0, bytes);
+    double *blk = m->mem;
+    m->Fs = blk; m->inv_bin_Fs = blk + np; m->sumsq = blk + 2 * np; m->min = blk + 3 * np; m->max = blk + 4 * np;
+    m->fd = blk + 5 * np; m->dmax = m->fd + nsp;
+    size_t *cnt = (size_t *)(void *)(blk + nd);
+    m->zeros = cnt; m->over = cnt + np; m->bump = cnt + 2 * np;
+    m->ax0 = (int *)(void *)(cnt + nn);
+    m->axt = m->ax0 + v->naxle + 1;
+    m->axpair = (unsigned char *)(m->axt + nu);
+    /* the padding channels (never reported) see F = 0 against F_S = 1 */
+    for (int c = 0; c < np; c++) {
+        m->Fs[c] = c < v->ntyre ? v->tFS[c] : c < nc ? v->axle_FS[c - v->ntyre] : 1.0;
         m->inv_bin_Fs[c] = 1.0 / (m->Fs[c] * METRICS_BIN);
         m->min[c] = INFINITY;
         m->max[c] = -INFINITY;
     }
-    for (int k = 0; k < ns; k++) {
-        m->fd[k] = v->lfd[v->susp_link[k]];
+    /* the padding links see D = 0 against a clearance of 0 */
+    m->nspad = nsp;
+    for (int k = 0; k < nsp; k++) {
+        m->fd[k] = k < ns ? v->lfd[v->susp_link[k]] : 0.0;
         m->dmax[k] = -INFINITY;
     }
+    /* each axle's tyre units in unit order: its sum, 0 + each unit's force
+     * in turn, is the one of adding every unit to its axle in unit order */
+    int k = 0;
+    for (int a = 0; a < v->naxle; a++) {
+        m->ax0[a] = k;
+        for (int u = 0; u < nu; u++)
+            if (v->taxle[v->tunit[u]] == a) { m->axt[k] = v->tunit[u]; m->axpair[k] = v->tpair[u] != 0; k++; }
+    }
+    m->ax0[v->naxle] = k;
     return 0;
 }
 
 void metrics_free(Metrics *m)
 {
-    free(m->Fs);
-    free(m->zeros);
+    free(m->mem);
     free(m->hist);
-    m->Fs = NULL;
-    m->zeros = NULL;
+    m->mem = NULL;
     m->hist = NULL;
 }
 
@@ -56,25 +79,112 @@ static inline void add_chan(Metrics *m, int c, double F)
     if (F <= 0.0) { m->zeros[c]++; return; }
     double u = F * m->inv_bin_Fs[c];
     if (!(u < (double)METRICS_NBINS)) { m->over[c]++; return; }   /* NaN too: no (size_t)NaN index */
-    m->hist[(size_t)c * METRICS_NBINS + (size_t)u]++;
+    m->hist[(size_t)c * METRICS_HROW + (size_t)u]++;
 }
 
-void metrics_add(Metrics *m, const double *FT, const double *D)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+#define METRICS_AVX2 1
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));   /* 0 or all bits */
+typedef int v4i __attribute__((vector_size(4 * sizeof(int))));
+
+/* add_chan for channels c..c+3 at a time, branch-free: a lane's select of
+ * F or the old min/max is add_chan's "if", the counts add the masks' -1,
+ * and the bin index (the overflow row's spare bin when the sample is
+ * counted apart) comes from an in-range double */
+__attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double *F, const double *D)
 {
-    const Vehicle *v = m->veh;
-    m->n++;
-    for (int w = 0; w < v->ntyre; w++) add_chan(m, w, FT[w]);
-    for (int a = 0; a < v->naxle; a++) m->axf[a] = 0.0;
-    for (int u = 0; u < v->ntunit; u++) {
-        int t = v->tunit[u];
-        m->axf[v->taxle[t]] += v->tpair[u] ? FT[t] + FT[t + 1] : FT[t];
+    /* the arrays in locals: the stores could alias m's fields otherwise */
+    const double *Fs = m->Fs, *inv_bin_Fs = m->inv_bin_Fs, *fdk = m->fd;
+    double *sumsq = m->sumsq, *min = m->min, *max = m->max, *dmax = m->dmax;
+    size_t *zeros = m->zeros, *over = m->over, *bump = m->bump;
+    const int np = m->npad, nsp = m->nspad;
+    const v4d nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
+    uint32_t *row = m->hist;
+    for (int c = 0; c < np; c += 4, row += 4 * METRICS_HROW) {
+        v4d f, fs, inv, sq, mn, mx;
+        v4m zs, ov;
+        memcpy(&f, F + c, sizeof f);
+        memcpy(&fs, Fs + c, sizeof fs);
+        memcpy(&inv, inv_bin_Fs + c, sizeof inv);
+        memcpy(&sq, sumsq + c, sizeof sq);
+        memcpy(&mn, min + c, sizeof mn);
+        memcpy(&mx, max + c, sizeof mx);
+        memcpy(&zs, zeros + c, sizeof zs);
+        memcpy(&ov, over + c, sizeof ov);
+        v4d e = f - fs;
+        sq += e * e;
+        v4m lt = (v4m)(f < mn), gt = (v4m)(f > mx);
+        mn = (v4d)(((v4m)f & lt) | ((v4m)mn & ~lt));
+        mx = (v4d)(((v4m)f & gt) | ((v4m)mx & ~gt));
+        v4m zero = (v4m)(f <= 0.0);
+        v4d u = f * inv;
+        v4m below = (v4m)(u < nb), bin = below & ~zero;
+        zs -= zero;
+        ov -= ~below & ~zero;
+        v4i ix = __builtin_convertvector((v4d)(((v4m)u & bin) | ((v4m)nb & ~bin)), v4i);
+        row[ix[0]]++;
+        row[METRICS_HROW + ix[1]]++;
+        row[2 * METRICS_HROW + ix[2]]++;
+        row[3 * METRICS_HROW + ix[3]]++;
+        memcpy(sumsq + c, &sq, sizeof sq);
+        memcpy(min + c, &mn, sizeof mn);
+        memcpy(max + c, &mx, sizeof mx);
+        memcpy(zeros + c, &zs, sizeof zs);
+        memcpy(over + c, &ov, sizeof ov);
     }
-    for (int a = 0; a < v->naxle; a++) add_chan(m, v->ntyre + a, m->axf[a]);
-    for (int k = 0; k < m->nsusp; k++) {
-        if (D[k] > m->fd[k]) m->bump[k]++;
-        if (D[k] > m->dmax[k]) m->dmax[k] = D[k];
+    for (int k = 0; k < nsp; k += 4) {
+        v4d d, fd, dm;
+        v4m bu;
+        memcpy(&d, D + k, sizeof d);
+        memcpy(&fd, fdk + k, sizeof fd);
+        memcpy(&dm, dmax + k, sizeof dm);
+        memcpy(&bu, bump + k, sizeof bu);
+        v4m gt = (v4m)(d > dm);
+        bu -= (v4m)(d > fd);
+        dm = (v4d)(((v4m)d & gt) | ((v4m)dm & ~gt));
+        memcpy(dmax + k, &dm, sizeof dm);
+        memcpy(bump + k, &bu, sizeof bu);
     }
 }
+#endif
+
+static inline __attribute__((always_inline)) void add(Metrics *m, const double *FT, const double *D, size_t stride)
+{
+    double F[VEH_MAXTYRE * 2 + 4];
+    const int nt = m->ntyre, nc = m->nchan;
+    m->n++;
+    for (int w = 0; w < nt; w++) F[w] = FT[w * stride];
+    for (int a = 0; a < m->naxle; a++) {
+        double s = 0.0;
+        for (int k = m->ax0[a]; k < m->ax0[a + 1]; k++) {
+            int t = m->axt[k];
+            s += m->axpair[k] ? FT[t * stride] + FT[(t + 1) * stride] : FT[t * stride];
+        }
+        F[nt + a] = s;
+    }
+#ifdef METRICS_AVX2
+    if (__builtin_cpu_supports("avx2")) {
+        double Dp[VEH_MAXLINK + 4];
+        const int ns = m->nsusp;
+        for (int k = 0; k < ns; k++) Dp[k] = D[k * stride];
+        F[nc] = F[nc + 1] = F[nc + 2] = 0.0;        /* the padding, up to 3 */
+        Dp[ns] = Dp[ns + 1] = Dp[ns + 2] = 0.0;
+        chans_avx2(m, F, Dp);
+        return;
+    }
+#endif
+    for (int c = 0; c < nc; c++) add_chan(m, c, F[c]);
+    for (int k = 0; k < m->nsusp; k++) {
+        double d = D[k * stride];
+        if (d > m->fd[k]) m->bump[k]++;
+        if (d > m->dmax[k]) m->dmax[k] = d;
+    }
+}
+
+void metrics_add(Metrics *m, const double *FT, const double *D) { add(m, FT, D, 1); }
+
+void metrics_add_strided(Metrics *m, const double *FT, const double *D, size_t stride) { add(m, FT, D, stride); }
 
 /* the value below which a share p of the samples of channel c lie, in F/F_S */
 static double percentile(const Metrics *m, int c, double p)
@@ -82,7 +192,7 @@ static double percentile(const Metrics *m, int c, double p)
     double want = p * (double)m->n;
     double cum = (double)m->zeros[c];
     if (want <= cum) return 0.0;
-    const uint32_t *h = m->hist + (size_t)c * METRICS_NBINS;
+    const uint32_t *h = m->hist + (size_t)c * METRICS_HROW;
     for (int b = 0; b < METRICS_NBINS; b++) {
         if (!h[b]) continue;
         if (cum + h[b] >= want) return ((double)b + (want - cum) / h[b]) * METRICS_BIN;

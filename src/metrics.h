@@ -30,14 +30,23 @@ typedef struct SuspStats {
     double max_compression; /* max dynamic compression, m */
 } SuspStats;
 
-/* channels: the tyres, then the axles */
+/* a channel's row of the histogram: the bins, then one that takes the
+ * samples counted apart (zeros, overflow) and is never read, so that four
+ * channels at a time count without a branch */
+#define METRICS_HROW (METRICS_NBINS + 1)
+
+/* channels: the tyres, then the axles; the per-channel arrays have npad
+ * entries (nchan rounded up to 4, the vector code's groups) */
 typedef struct Metrics {
     const Vehicle *veh;
     size_t n;                       /* samples so far */
-    int nchan, nsusp;
-    double *Fs, *inv_bin_Fs, *sumsq, *min, *max, *fd, *dmax, *axf;
+    int nchan, npad, nsusp, nspad, naxle, ntyre;   /* nspad: nsusp rounded up to 4 */
+    double *Fs, *inv_bin_Fs, *sumsq, *min, *max, *fd, *dmax;   /* fd, dmax, bump: nspad */
     size_t *zeros, *over, *bump;
-    uint32_t *hist;                 /* nchan * METRICS_NBINS */
+    int *ax0, *axt;                 /* axle a: tyre units axt[ax0[a]..ax0[a+1]) in unit order, */
+    unsigned char *axpair;          /* each its first tyre and whether it is a pair */
+    uint32_t *hist;                 /* npad rows of METRICS_HROW */
+    void *mem;
 } Metrics;
 
 /* 0, or -1 when out of memory. */
@@ -45,6 +54,9 @@ int metrics_init(Metrics *m, const Vehicle *v);
 void metrics_free(Metrics *m);
 /* One sample: FT the tyre forces (N), D the suspension compressions (m). */
 void metrics_add(Metrics *m, const double *FT, const double *D);
+/* The same with tyre k's force at FT[k * stride] and D[k * stride] (one
+ * lane of sim_pool.c's lanes, read in place) */
+void metrics_add_strided(Metrics *m, const double *FT, const double *D, size_t stride);
 /* The factors so far (all NaN when there are no samples): wheel[ntyre],
  * axle[naxle], susp[nsusp]. */
 void metrics_result(const Metrics *m, ForceStats *wheel, ForceStats *axle, SuspStats *susp);

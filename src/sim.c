@@ -17,14 +17,17 @@
 #include <unistd.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
-#define POLL_EVERY 100
 #define CHUNK_ALIGN ((size_t)SIM_CHUNK_BYTES)
 #define MAX_WORK 1e9        /* samples per run */
 
 const char *const sim_method_names[SIM_NMETHODS] = { "rk4", "rkf45", "rkck", "rk8pd" };
 const char *const sim_cover_names[3] = { "auto", "road", "event" };
-#define PROGRESS_EVERY 1000 /* steps between progress calls */
+#define PROGRESS_EVERY 1000 /* steps between progress calls: a multiple of SIM_POLL_EVERY */
+typedef char progress_on_a_poll[PROGRESS_EVERY % SIM_POLL_EVERY == 0 ? 1 : -1];
 
 void sim_options_default(SimOptions *o)
 {
@@ -127,13 +130,34 @@ static int progress(const SimRun *s, double t)
     return SIM_EINTR;
 }
 
-/* after an accepted step to t: a bad coordinate of y ends the run with a
- * blow-up; every POLL_EVERY steps Ctrl-C, every PROGRESS_EVERY the progress
- * callback */
-static int stepped(SimRun *s, long steps, double t, const double *y)
+/* 1 when every y[i] (i < n) is within the blow-up limit, |y| <= SIM_BLOWUP
+ * (NaN fails): on x86-64 two at a time in SSE2, without a branch per
+ * coordinate (callgrind: 290 instructions a step for the paper truck
+ * before, 3% of a run) */
+static int within(const double *y, int n)
 {
-    for (int i = 0; y && i < s->n; i++)
-        if (!(fabs(y[i]) <= SIM_BLOWUP)) {
+    int i = 0, good = 1;
+#ifdef __SSE2__
+    const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
+    __m128d ok = _mm_cmpeq_pd(lo, lo);
+    for (; i + 2 <= n; i += 2) {
+        __m128d a = _mm_loadu_pd(y + i);
+        ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
+    }
+    good = _mm_movemask_pd(ok) == 3;
+#endif
+    for (; i < n; i++) good &= fabs(y[i]) <= SIM_BLOWUP;
+    return good;
+}
+
+/* after an accepted step to t: a bad coordinate of y ends the run with a
+ * blow-up (the first one named); every SIM_POLL_EVERY steps Ctrl-C, every
+ * PROGRESS_EVERY the progress callback */
+int sim_stepped(SimRun *s, long steps, double t, const double *y)
+{
+    if (y && !within(y, s->n))
+        for (int i = 0; i < s->n; i++) {
+            if (fabs(y[i]) <= SIM_BLOWUP) continue;
             const Vehicle *v = s->m.veh;
             char name[2 * VEH_NAMELEN];
             vehicle_dof_name(v, i % v->ndof, name, sizeof name);
@@ -142,7 +166,7 @@ static int stepped(SimRun *s, long steps, double t, const double *y)
                      t, i >= v->ndof ? "the rate of " : "", name, y[i]);
             return SIM_EBLOWUP;
         }
-    if (steps % POLL_EVERY == 0 && vrsh_interrupted()) {
+    if (steps % SIM_POLL_EVERY == 0 && vrsh_interrupted()) {
         snprintf(s->err, s->errlen, "interrupted at t = %.6g s", t);
         return SIM_EINTR;
     }
@@ -213,35 +237,12 @@ int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *
     return SIM_OK;
 }
 
-int sim_rk4_needs(const SimRun *s)
-{
-    if (!sim_rk4_due(s)) return 0;
-    const double t = s->t, eps = s->eps;
-    /* a sample off the step grid is reached by a partial step from y with
-     * k1: the first due one when it is past t, or a second one in the step
-     * (the same comparisons as sim_rk4_samples' loop) */
-    double next = (double)(s->j + 1) * s->res->out_dt;
-    if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
-        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1;
-    /* one sample on the grid: take_sample reads y for the record and the
-     * sample callback, k1 for the points' accelerations */
-    return SIM_NEED_ANY | (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
-}
-
-int sim_rk4_stepped(SimRun *s, const double *y)
-{
-    s->t = sim_rk4_next_t(s);
-    s->k++;
-    s->res->steps++;
-    return stepped(s, s->k, s->t, y);
-}
-
 static int run_rk4(SimRun *s)
 {
     const Model *m = &s->m;
-    const int N = s->n;
     const double dt = s->dt;
-    double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    double ybuf[2][VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    double *y = ybuf[0], *yn = ybuf[1];         /* the state and the next one, swapped by a step */
     ModelRoad road[2], mid, *now = &road[0], *end = &road[1];
     sim_rk4_start(s, y);
     model_road(m, s->t, now);
@@ -257,7 +258,7 @@ static int run_rk4(SimRun *s)
         model_road(m, t + 0.5 * dt, &mid);
         model_road(m, t + dt, end);
         rk4_step_road(s, dt, y, k1, &mid, end, yn);
-        memcpy(y, yn, (size_t)N * sizeof y[0]);
+        double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
         if ((st = sim_rk4_stepped(s, y)) != SIM_OK) return st;
@@ -308,7 +309,7 @@ static int run_adaptive(SimRun *s)
                 goto done;
             }
             s->res->steps++;
-            if ((st = stepped(s, s->res->steps, t, y)) != SIM_OK) goto done;
+            if ((st = sim_stepped(s, s->res->steps, t, y)) != SIM_OK) goto done;
         }
         model_rhs(&s->m, ts, y, dy, FT, D);
         s->res->nrhs++;

@@ -193,7 +193,10 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             if (sl->job == NONE) continue;
             if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
             int over = sl->s.j > sl->s.j1, st = SIM_OK, need = sim_rk4_needs(&sl->s);
-            if (need) {
+            if (need == SIM_NEED_ANY) {     /* the common sample: the statistics read the lane in place */
+                metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
+                over = sim_rk4_took(&sl->s);
+            } else if (need) {
                 /* a lane's values are copied out only where the sample reads them */
                 double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
                 if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];

@@ -9,6 +9,9 @@
 
 /* a coordinate or rate past this (or not finite) is a blow-up */
 #define SIM_BLOWUP 1e6
+/* steps between polls of Ctrl-C; the progress callback's interval
+ * (sim.c) is a multiple of it */
+#define SIM_POLL_EVERY 100
 
 /* a point's vertical acceleration: sum of coef * (second derivative of dof) */
 typedef struct PointRow {
@@ -62,9 +65,44 @@ static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts <
  * state), SIM_NEED_K1 (its derivative); SIM_NEED_ANY alone when a sample is
  * due that needs neither; 0 when no sample is due */
 enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4 };
-int sim_rk4_needs(const SimRun *s);
+static inline int sim_rk4_needs(const SimRun *s)
+{
+    if (!sim_rk4_due(s)) return 0;
+    const double t = s->t, eps = s->eps;
+    /* a sample off the step grid is reached by a partial step from y with
+     * k1: the first due one when it is past t, or a second one in the step
+     * (the same comparisons as sim_rk4_samples' loop) */
+    double next = (double)(s->j + 1) * s->res->out_dt;
+    if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
+        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1;
+    /* one sample on the grid: take_sample reads y for the record and the
+     * sample callback, k1 for the points' accelerations */
+    return SIM_NEED_ANY | (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+}
+/* When sim_rk4_needs is SIM_NEED_ANY alone (one sample, on the grid, that
+ * only feeds the statistics), a caller may instead put FT and D into
+ * s->met (metrics_add) and call this: what sim_rk4_samples does besides
+ * (the sample counted, the next one due); 1 when the run is over. */
+static inline int sim_rk4_took(SimRun *s)
+{
+    s->nsamp++;
+    s->j++;
+    s->ts = (double)s->j * s->res->out_dt;
+    return s->j > s->j1;
+}
+/* after an accepted step to t: a bad coordinate of y (NULL: none) ends the
+ * run with a blow-up; every SIM_POLL_EVERY steps Ctrl-C, and the progress
+ * callback */
+int sim_stepped(SimRun *s, long steps, double t, const double *y);
 /* y NULL: the caller has checked that every coordinate is finite and within
  * the blow-up limit */
-int sim_rk4_stepped(SimRun *s, const double *y);
+static inline int sim_rk4_stepped(SimRun *s, const double *y)
+{
+    s->t = sim_rk4_next_t(s);
+    s->k++;
+    s->res->steps++;
+    if (!y && s->k % SIM_POLL_EVERY != 0) return SIM_OK;   /* nothing to check, nothing to poll */
+    return sim_stepped(s, s->k, s->t, y);
+}
 
 #endif
