@@ -184,7 +184,12 @@ static inline __attribute__((always_inline)) void add(Metrics *m, const double *
 
 void metrics_add(Metrics *m, const double *FT, const double *D) { add(m, FT, D, 1); }
 
-void metrics_add_strided(Metrics *m, const double *FT, const double *D, size_t stride) { add(m, FT, D, stride); }
+/* sim_pool.c's four lanes get their own copy, the stride a constant */
+void metrics_add_strided(Metrics *m, const double *FT, const double *D, size_t stride)
+{
+    if (stride == 4) add(m, FT, D, 4);
+    else add(m, FT, D, stride);
+}
 
 /* the value below which a share p of the samples of channel c lie, in F/F_S */
 static double percentile(const Metrics *m, int c, double p)
