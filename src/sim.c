@@ -95,13 +95,12 @@ static int record_row(SimRecord *r, const SimRun *s, double t, const double *FT,
     return 0;
 }
 
-/* one sample: y the state, dy its derivative (the accelerations are its
- * second half) */
-static int take_sample(SimRun *s, double t, const double *FT, const double *D, const double *y, const double *dy)
+/* one sample but its statistics (fed already): y the state, dy its
+ * derivative (the accelerations are its second half) */
+static int sample_rest(SimRun *s, double t, const double *FT, const double *D, const double *y, const double *dy)
 {
     double acc[SIM_MAXPOINT];
     const double *ddq = dy + s->n / 2;
-    metrics_add(&s->met, FT, D);
     if (s->o->on_sample) s->o->on_sample(s->o->sample_ctx, t, FT, D, y);
     for (int p = 0; p < s->res->npoint; p++) {
         PointRow *pr = &s->pt[p];
@@ -120,6 +119,13 @@ static int take_sample(SimRun *s, double t, const double *FT, const double *D, c
     }
     s->nsamp++;
     return SIM_OK;
+}
+
+/* one sample */
+static int take_sample(SimRun *s, double t, const double *FT, const double *D, const double *y, const double *dy)
+{
+    metrics_add(&s->met, FT, D);
+    return sample_rest(s, t, FT, D, y, dy);
 }
 
 /* the progress callback, if any: non-zero stops the run */
@@ -234,6 +240,15 @@ int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *
         s->ts = (double)s->j * s->res->out_dt;
     }
     *over = s->j > s->j1;
+    return SIM_OK;
+}
+
+int sim_rk4_took_sample(SimRun *s, const double *y, const double *k1, const double *FT, const double *D,
+                        int *over)
+{
+    int st = sample_rest(s, s->ts, FT, D, y, k1);
+    if (st != SIM_OK) return st;
+    *over = sim_rk4_next_sample(s);
     return SIM_OK;
 }
 

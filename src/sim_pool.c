@@ -10,6 +10,7 @@
 #include "batch.h"
 #include "interrupt.h"
 #include "lanes.h"
+#include "metrics_lanes.h"
 #include "sim_run.h"
 #include <pthread.h>
 #include <stdlib.h>
@@ -87,6 +88,7 @@ typedef struct Slot {
     SimRun s;
     size_t job;               /* NONE: idle */
     int need_k1;              /* k1 not yet counted for the state in the lane */
+    int attached;             /* its statistics are in the lanes' (Lanes.ml) */
 } Slot;
 
 typedef struct Lanes {
@@ -95,6 +97,7 @@ typedef struct Lanes {
     vlane ybuf[2][VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
     vlane *y, *yn;            /* the state and the next one: ybuf's two halves, swapped by a step */
     LaneRoad road[2], mid;
+    MetricsLanes ml;          /* the runs' statistics while they are here */
 } Lanes;
 
 /* the blow-up check of every lane at once: bit l set when a coordinate of
@@ -139,6 +142,8 @@ static void lane_end(SimPool *p, Lanes *w, int l, int st)
 {
     Slot *sl = &w->slot[l];
     size_t i = sl->job;
+    if (sl->attached) metrics_lanes_detach(&w->ml, l);
+    sl->attached = 0;
     ended(p, i, sim_end(&sl->s, st));
     lane_idle(w, l);
 }
@@ -158,6 +163,7 @@ static void lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
     lanes_road_lane(&w->lm, l, sl->s.t, now);
     sl->job = i;
     sl->need_k1 = 1;
+    sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
 }
 
 /* Run class c in lanes until it is spent and its lanes are empty. */
@@ -167,7 +173,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
     LaneRoad *now = &w->road[0], *end = &w->road[1];
     w->y = w->ybuf[0];
     w->yn = w->ybuf[1];
-    for (int l = 0; l < LANES; l++) w->slot[l].job = NONE;
+    for (int l = 0; l < LANES; l++) { w->slot[l].job = NONE; w->slot[l].attached = 0; }
+    metrics_lanes_init(&w->ml);
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
     memset(now, 0, sizeof *now);
     memset(end, 0, sizeof *end);
@@ -187,23 +194,38 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         }
         if (!busy) return;
         lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
-        int freed = 0;
+        int freed = 0, need[LANES] = { 0 }, grid = 0;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
             if (sl->job == NONE) continue;
             if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
-            int over = sl->s.j > sl->s.j1, st = SIM_OK, need = sim_rk4_needs(&sl->s);
-            if (need == SIM_NEED_ANY) {     /* the common sample: the statistics read the lane in place */
-                metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
+            need[l] = sim_rk4_needs(&sl->s);
+            if (need[l] && !(need[l] & SIM_NEED_STEP) && sl->attached) grid |= 1 << l;
+        }
+        /* the statistics of every lane with one sample, on the grid, at once */
+        if (grid) metrics_lanes_add(&w->ml, grid, w->FT, w->D);
+        for (int l = 0; l < LANES; l++) {
+            Slot *sl = &w->slot[l];
+            if (sl->job == NONE) continue;
+            int over = sl->s.j > sl->s.j1, st = SIM_OK, on_grid = grid >> l & 1;
+            if (need[l] == SIM_NEED_ANY) {  /* the common sample: nothing reads it but the statistics */
+                if (!on_grid)
+                    metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
                 over = sim_rk4_took(&sl->s);
-            } else if (need) {
+            } else if (need[l]) {
                 /* a lane's values are copied out only where the sample reads them */
                 double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-                if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-                if (need & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
+                if (need[l] & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+                if (need[l] & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
                 for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
                 for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
-                st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+                if (on_grid) st = sim_rk4_took_sample(&sl->s, y, k1, FT, D, &over);
+                else {
+                    /* off the grid or several: sim.c's own loop, on the run's own statistics */
+                    if (sl->attached) metrics_lanes_detach(&w->ml, l);
+                    st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+                    if (sl->attached) sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
+                }
             }
             if (st != SIM_OK || over) { lane_end(p, w, l, st); freed = 1; }
         }

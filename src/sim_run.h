@@ -63,8 +63,10 @@ static inline double sim_rk4_next_t(const SimRun *s) { return (double)(s->k + 1)
 static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts < s->t + s->dt - s->eps; }
 /* what sim_rk4_samples reads at this t besides FT and D: SIM_NEED_Y (the
  * state), SIM_NEED_K1 (its derivative); SIM_NEED_ANY alone when a sample is
- * due that needs neither; 0 when no sample is due */
-enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4 };
+ * due that needs neither; 0 when no sample is due.  SIM_NEED_STEP (with
+ * all the others): a sample off the grid or more than one; without it the
+ * step has one sample, on the grid. */
+enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4, SIM_NEED_STEP = 8 };
 static inline int sim_rk4_needs(const SimRun *s)
 {
     if (!sim_rk4_due(s)) return 0;
@@ -74,21 +76,30 @@ static inline int sim_rk4_needs(const SimRun *s)
      * (the same comparisons as sim_rk4_samples' loop) */
     double next = (double)(s->j + 1) * s->res->out_dt;
     if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
-        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1;
+        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1 | SIM_NEED_STEP;
     /* one sample on the grid: take_sample reads y for the record and the
      * sample callback, k1 for the points' accelerations */
     return SIM_NEED_ANY | (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
 }
-/* When sim_rk4_needs is SIM_NEED_ANY alone (one sample, on the grid, that
- * only feeds the statistics), a caller may instead put FT and D into
- * s->met (metrics_add) and call this: what sim_rk4_samples does besides
- * (the sample counted, the next one due); 1 when the run is over. */
-static inline int sim_rk4_took(SimRun *s)
+/* When sim_rk4_needs is without SIM_NEED_STEP (one sample, on the grid),
+ * a caller may feed FT and D to s->met's statistics itself (metrics_add or
+ * metrics_lanes_add) and then call sim_rk4_took_sample for the rest of
+ * what sim_rk4_samples does (the sample callback, the points, the record,
+ * the next sample due), or sim_rk4_took when sim_rk4_needs is SIM_NEED_ANY
+ * alone (nothing else reads the sample).  *over / the return of
+ * sim_rk4_took: 1 when the run is over. */
+int sim_rk4_took_sample(SimRun *s, const double *y, const double *k1, const double *FT, const double *D,
+                        int *over);
+static inline int sim_rk4_next_sample(SimRun *s)
 {
-    s->nsamp++;
     s->j++;
     s->ts = (double)s->j * s->res->out_dt;
     return s->j > s->j1;
+}
+static inline int sim_rk4_took(SimRun *s)
+{
+    s->nsamp++;
+    return sim_rk4_next_sample(s);
 }
 /* after an accepted step to t: a bad coordinate of y (NULL: none) ends the
  * run with a blow-up; every SIM_POLL_EVERY steps Ctrl-C, and the progress

@@ -1,0 +1,151 @@
+/* metrics_lanes.c — the statistics of the runs in lanes (metrics_lanes.h):
+ * metrics_add's operations, lane by lane, on vectors of one value per lane.
+ * A lane that does not sample this step is masked: its sums, extremes and
+ * counts are selected unchanged, its histogram is not touched. */
+#include "metrics_lanes.h"
+#include <string.h>
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+/* as lanes.c: the AVX2 build for CPUs that have it, chosen at load time */
+#define ML_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ML_CLONES
+#endif
+
+typedef int vlane_int __attribute__((vector_size(LANES * sizeof(int))));
+
+/* m ? a : b lane by lane (a macro: a function passing vectors by value
+ * would draw GCC's note on the AVX calling convention) */
+#define sel(m, a, b) ((vlane)(((vlane_mask)(a) & (m)) | ((vlane_mask)(b) & ~(m))))
+
+void metrics_lanes_init(MetricsLanes *ml)
+{
+    memset(ml, 0, sizeof *ml);
+}
+
+/* m's channels and axles are the lanes' */
+static int fits(const MetricsLanes *ml, const Metrics *m)
+{
+    if (m->ntyre != ml->ntyre || m->naxle != ml->naxle || m->nsusp != ml->nsusp || m->ax0[m->naxle] != ml->nunit)
+        return 0;
+    for (int a = 0; a <= m->naxle; a++) if (m->ax0[a] != ml->ax0[a]) return 0;
+    for (int k = 0; k < ml->nunit; k++) if (m->axt[k] != ml->axt[k] || m->axpair[k] != ml->axpair[k]) return 0;
+    return 1;
+}
+
+int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m)
+{
+    if (ml->nlane == 0) {
+        ml->ntyre = m->ntyre;
+        ml->naxle = m->naxle;
+        ml->nsusp = m->nsusp;
+        ml->nunit = m->ax0[m->naxle];
+        memcpy(ml->ax0, m->ax0, (size_t)(m->naxle + 1) * sizeof ml->ax0[0]);
+        memcpy(ml->axt, m->axt, (size_t)ml->nunit * sizeof ml->axt[0]);
+        memcpy(ml->axpair, m->axpair, (size_t)ml->nunit);
+    } else if (!fits(ml, m)) {
+        return -1;
+    }
+    for (int c = 0; c < m->nchan; c++) {
+        ml->Fs[c][l] = m->Fs[c];
+        ml->inv_bin_Fs[c][l] = m->inv_bin_Fs[c];
+        ml->sumsq[c][l] = m->sumsq[c];
+        ml->min[c][l] = m->min[c];
+        ml->max[c][l] = m->max[c];
+        ml->zeros[c][l] = (long long)m->zeros[c];
+        ml->over[c][l] = (long long)m->over[c];
+    }
+    for (int k = 0; k < m->nsusp; k++) {
+        ml->fd[k][l] = m->fd[k];
+        ml->dmax[k][l] = m->dmax[k];
+        ml->bump[k][l] = (long long)m->bump[k];
+    }
+    ml->m[l] = m;
+    ml->nlane++;
+    return 0;
+}
+
+void metrics_lanes_detach(MetricsLanes *ml, int l)
+{
+    Metrics *m = ml->m[l];
+    if (!m) return;
+    for (int c = 0; c < m->nchan; c++) {
+        m->sumsq[c] = ml->sumsq[c][l];
+        m->min[c] = ml->min[c][l];
+        m->max[c] = ml->max[c][l];
+        m->zeros[c] = (size_t)ml->zeros[c][l];
+        m->over[c] = (size_t)ml->over[c][l];
+    }
+    for (int k = 0; k < m->nsusp; k++) {
+        m->dmax[k] = ml->dmax[k][l];
+        m->bump[k] = (size_t)ml->bump[k][l];
+    }
+    ml->m[l] = NULL;
+    ml->nlane--;
+}
+
+/* the body of metrics_lanes_add for the lanes in act; full: act is every
+ * lane (a constant, so that the selects fold away in the common case) */
+static inline __attribute__((always_inline)) void add(MetricsLanes *ml, vlane_mask act, int full, const vlane *FT,
+                                                      const vlane *D)
+{
+    const vlane nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
+    const int nt = ml->ntyre, nc = nt + ml->naxle;
+    if (full) act = ~(vlane_mask){ 0 };
+    uint32_t *hist[LANES];
+    for (int l = 0; l < LANES; l++) {
+        int on = act[l] != 0;
+        hist[l] = on ? ml->m[l]->hist : NULL;
+        if (on) ml->m[l]->n++;
+    }
+    /* the bin of a sample counted apart: the row's spare one; -1 for a lane
+     * that does not sample */
+    const vlane idle = sel(act, nb, ((vlane){ -1.0, -1.0, -1.0, -1.0 }));
+    for (int c = 0; c < nc; c++) {
+        vlane f;
+        if (c < nt) f = FT[c];
+        else {
+            /* the axle's sum as metrics_add's: 0, then each unit in unit order */
+            const int a = c - nt;
+            f = (vlane){ 0 };
+            for (int k = ml->ax0[a]; k < ml->ax0[a + 1]; k++) {
+                int t = ml->axt[k];
+                f += ml->axpair[k] ? FT[t] + FT[t + 1] : FT[t];
+            }
+        }
+        vlane e = f - ml->Fs[c];
+        ml->sumsq[c] = sel(act, ml->sumsq[c] + e * e, ml->sumsq[c]);
+        vlane_mask lt = (vlane_mask)(f < ml->min[c]) & act, gt = (vlane_mask)(f > ml->max[c]) & act;
+        ml->min[c] = sel(lt, f, ml->min[c]);
+        ml->max[c] = sel(gt, f, ml->max[c]);
+        vlane_mask zero = (vlane_mask)(f <= 0.0);
+        vlane u = f * ml->inv_bin_Fs[c];
+        vlane_mask below = (vlane_mask)(u < nb), bin = below & ~zero & act;
+        ml->zeros[c] -= zero & act;
+        ml->over[c] -= ~below & ~zero & act;
+        /* a binned lane's bin from its in-range u */
+        vlane_int ix = __builtin_convertvector(sel(bin, u, idle), vlane_int);
+        const size_t off = (size_t)c * METRICS_HROW;
+#pragma GCC unroll 4
+        for (int l = 0; l < LANES; l++)
+            if (full || ix[l] >= 0) hist[l][off + (size_t)ix[l]]++;
+    }
+    for (int k = 0; k < ml->nsusp; k++) {
+        vlane d = D[k];
+        ml->bump[k] -= (vlane_mask)(d > ml->fd[k]) & act;
+        vlane_mask gt = (vlane_mask)(d > ml->dmax[k]) & act;
+        ml->dmax[k] = sel(gt, d, ml->dmax[k]);
+    }
+}
+
+ML_CLONES void metrics_lanes_add(MetricsLanes *ml, int mask, const vlane *FT, const vlane *D)
+{
+    vlane_mask act;
+    int full = 1;
+    for (int l = 0; l < LANES; l++) {
+        act[l] = (mask >> l & 1) && ml->m[l] ? -1 : 0;
+        full &= act[l] != 0;
+    }
+    if (full) add(ml, act, 1, FT, D);
+    else add(ml, act, 0, FT, D);
+}
