@@ -198,7 +198,17 @@ static double percentile(const Metrics *m, int c, double p)
     double cum = (double)m->zeros[c];
     if (want <= cum) return 0.0;
     const uint32_t *h = m->hist + (size_t)c * METRICS_HROW;
-    for (int b = 0; b < METRICS_NBINS; b++) {
+    /* whole blocks of bins that cannot reach want are passed in one sum:
+     * the counts are integers, exact in a double, so cum is the same */
+    enum { BLOCK = 16 };
+    int b = 0;
+    for (; b + BLOCK <= METRICS_NBINS; b += BLOCK) {
+        uint64_t sum = 0;
+        for (int k = 0; k < BLOCK; k++) sum += h[b + k];
+        if (cum + (double)sum >= want) break;
+        cum += (double)sum;
+    }
+    for (; b < METRICS_NBINS; b++) {
         if (!h[b]) continue;
         if (cum + h[b] >= want) return ((double)b + (want - cum) / h[b]) * METRICS_BIN;
         cum += h[b];

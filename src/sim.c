@@ -137,12 +137,35 @@ static int progress(const SimRun *s, double t)
 }
 
 /* 1 when every y[i] (i < n) is within the blow-up limit, |y| <= SIM_BLOWUP
- * (NaN fails): on x86-64 two at a time in SSE2, without a branch per
- * coordinate (callgrind: 290 instructions a step for the paper truck
+ * (NaN fails): on x86-64 four (AVX2) or two (SSE2) at a time, without a
+ * branch per coordinate (callgrind: 290 instructions a step for the paper truck
  * before, 3% of a run) */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+#define SIM_AVX2 1
+/* four at a time with AVX2 */
+__attribute__((target("avx2"))) static int within_avx2(const double *y, int n)
+{
+    typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+    typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));
+    v4m ok = ~(v4m){ 0 };
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        v4d a;
+        memcpy(&a, y + i, sizeof a);
+        ok &= (v4m)(a >= -SIM_BLOWUP) & (v4m)(a <= SIM_BLOWUP);
+    }
+    int good = (ok[0] & ok[1] & ok[2] & ok[3]) != 0;
+    for (; i < n; i++) good &= fabs(y[i]) <= SIM_BLOWUP;
+    return good;
+}
+#endif
+
 static int within(const double *y, int n)
 {
     int i = 0, good = 1;
+#ifdef SIM_AVX2
+    if (__builtin_cpu_supports("avx2")) return within_avx2(y, n);
+#endif
 #ifdef __SSE2__
     const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
     __m128d ok = _mm_cmpeq_pd(lo, lo);

@@ -101,15 +101,36 @@ typedef struct Lanes {
 } Lanes;
 
 /* the blow-up check of every lane at once: bit l set when a coordinate of
- * lane l is past SIM_BLOWUP or NaN (|y| <= SIM_BLOWUP fails).  On x86-64
- * two doubles at a time in SSE2 (the baseline), because GCC turns a compare
- * of whole vlanes there into one scalar compare and select per element
- * (callgrind: 2300 instructions a step for the paper truck, 12% of a batch) */
+ * lane l is past SIM_BLOWUP or NaN (|y| <= SIM_BLOWUP fails).  Whole vlanes
+ * with AVX2; on the x86-64 baseline two doubles at a time in SSE2, because
+ * GCC turns a compare of whole vlanes there into one scalar compare and
+ * select per element (callgrind: 2300 instructions a step for the paper
+ * truck, 12% of a batch) */
+static inline __attribute__((always_inline)) int blown_vlanes(const vlane *y, int n)
+{
+    vlane_mask ok = ~(vlane_mask){ 0 };
+    for (int i = 0; i < n; i++) ok &= (vlane_mask)(y[i] >= -SIM_BLOWUP) & (vlane_mask)(y[i] <= SIM_BLOWUP);
+    int bad = 0;
+    for (int l = 0; l < LANES; l++) bad |= (ok[l] == 0) << l;
+    return bad;
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+#define POOL_AVX2 1
+__attribute__((target("avx2"))) static int blown_avx2(const vlane *y, int n) { return blown_vlanes(y, n); }
+#endif
+
 #ifdef __SSE2__
 #include <emmintrin.h>
 typedef char blown_takes_four_lanes[LANES == 4 ? 1 : -1];
+#endif
+
 static int blown(const vlane *y, int n)
 {
+#ifdef POOL_AVX2
+    if (__builtin_cpu_supports("avx2")) return blown_avx2(y, n);
+#endif
+#ifdef __SSE2__
     const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
     __m128d ok0 = _mm_cmpeq_pd(lo, lo), ok1 = ok0;
     for (int i = 0; i < n; i++) {
@@ -119,17 +140,10 @@ static int blown(const vlane *y, int n)
         ok1 = _mm_and_pd(ok1, _mm_and_pd(_mm_cmpge_pd(b, lo), _mm_cmple_pd(b, hi)));
     }
     return ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
-}
 #else
-static int blown(const vlane *y, int n)
-{
-    vlane_mask ok = ~(vlane_mask){ 0 };
-    for (int i = 0; i < n; i++) ok &= (vlane_mask)(y[i] >= -SIM_BLOWUP) & (vlane_mask)(y[i] <= SIM_BLOWUP);
-    int bad = 0;
-    for (int l = 0; l < LANES; l++) bad |= (ok[l] == 0) << l;
-    return bad;
-}
+    return blown_vlanes(y, n);
 #endif
+}
 
 static void lane_idle(Lanes *w, int l)
 {
