@@ -285,10 +285,16 @@ static int run_rk4(SimRun *s)
     sim_rk4_start(s, y);
     model_road(m, s->t, now);
     for (;;) {
-        int st, over;
+        int st, over, need;
         model_rhs_road(m, now, y, k1, FT, D);
         s->res->nrhs++;
-        if ((st = sim_rk4_samples(s, y, k1, FT, D, &over)) != SIM_OK) return st;
+        /* the common step (one sample on the grid that only the statistics
+         * read, or none) without sim_rk4_samples' loop */
+        if ((need = sim_rk4_needs(s)) == SIM_NEED_ANY) {
+            metrics_add(&s->met, FT, D);
+            over = sim_rk4_took(s);
+        } else if (!need) over = s->j > s->j1;
+        else if ((st = sim_rk4_samples(s, y, k1, FT, D, &over)) != SIM_OK) return st;
         if (over) break;
         /* the last stage runs at t + dt, the next step starts at (k+1) dt: the
          * same road when the two round alike (2 steps in 3 at dt = 1 ms; callgrind) */
@@ -299,7 +305,7 @@ static int run_rk4(SimRun *s)
         double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
-        if ((st = sim_rk4_stepped(s, y)) != SIM_OK) return st;
+        if ((st = sim_rk4_stepped(s, within(y, s->n) ? NULL : y)) != SIM_OK) return st;
     }
     return SIM_OK;
 }
