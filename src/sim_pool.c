@@ -5,7 +5,9 @@
  * lane; when its class is spent and its lanes are empty it takes the next
  * job in the global order, whose class becomes its own.  The lanes step
  * together; each run takes its samples, ends and is checked by sim.c's own
- * code (sim_run.h), so the results are sim_run's. */
+ * code (sim_run.h), and the statistics of its samples on the step grid are
+ * metrics_lanes.c's, which repeats metrics_add lane by lane, so the results
+ * are sim_run's. */
 #include "sim_pool.h"
 #include "batch.h"
 #include "interrupt.h"
