@@ -8,9 +8,24 @@
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
 /* as lanes.c: the AVX2 build for CPUs that have it, chosen at load time */
 #define ML_CLONES __attribute__((target_clones("avx2", "default")))
+#define ML_AVX2 1
 #else
 #define ML_CLONES
 #endif
+
+/* The lanes' statistics pay with whole-vector compares (AVX2); the x86-64
+ * baseline turns each compare of a vlane into one scalar compare and select
+ * per lane, which costs more than metrics_add one lane at a time (callgrind:
+ * 100 M instructions against 45 M for a batch of 8 paper-truck runs), so
+ * without AVX2 no run is attached. */
+static int worth(void)
+{
+#ifdef ML_AVX2
+    return __builtin_cpu_supports("avx2");
+#else
+    return 0;
+#endif
+}
 
 typedef int vlane_int __attribute__((vector_size(LANES * sizeof(int))));
 
@@ -35,6 +50,7 @@ static int fits(const MetricsLanes *ml, const Metrics *m)
 
 int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m)
 {
+    if (!worth()) return -1;
     if (ml->nlane == 0) {
         ml->ntyre = m->ntyre;
         ml->naxle = m->naxle;

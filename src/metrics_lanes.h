@@ -28,7 +28,8 @@ typedef struct MetricsLanes {
 /* every lane empty */
 void metrics_lanes_init(MetricsLanes *ml);
 /* Put m's statistics into lane l (empty): 0, or -1 when its channels or
- * axles do not match the other lanes' (m is then fed one at a time). */
+ * axles do not match the other lanes', or the CPU has no AVX2 (m is then
+ * fed one at a time, with metrics_add). */
 int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m);
 /* Fold lane l's statistics back into its Metrics; the lane is empty. */
 void metrics_lanes_detach(MetricsLanes *ml, int l);
