@@ -6,11 +6,12 @@
 #include <string.h>
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
-/* as lanes.c: the AVX2 build for CPUs that have it, chosen at load time */
-#define ML_CLONES __attribute__((target_clones("avx2", "default")))
+/* metrics_lanes_add runs only where the CPU has AVX2 (worth) */
 #define ML_AVX2 1
+#define ML_TARGET __attribute__((target("avx2")))
+#include <immintrin.h>
 #else
-#define ML_CLONES
+#define ML_TARGET
 #endif
 
 /* The lanes' statistics pay with whole-vector compares (AVX2); the x86-64
@@ -32,6 +33,15 @@ typedef int vlane_int __attribute__((vector_size(LANES * sizeof(int))));
 /* m ? a : b lane by lane (a macro: a function passing vectors by value
  * would draw GCC's note on the AVX calling convention) */
 #define sel(m, a, b) ((vlane)(((vlane_mask)(a) & (m)) | ((vlane_mask)(b) & ~(m))))
+/* f < m ? f : m and f > m ? f : m, metrics_add's "if (F < min) min = F" (NaN
+ * F keeps m): minpd and maxpd compute exactly that */
+#ifdef ML_AVX2
+#define vmin(f, m) ((vlane)_mm256_min_pd((__m256d)(f), (__m256d)(m)))
+#define vmax(f, m) ((vlane)_mm256_max_pd((__m256d)(f), (__m256d)(m)))
+#else
+#define vmin(f, m) sel((vlane_mask)((f) < (m)), (f), (m))
+#define vmax(f, m) sel((vlane_mask)((f) > (m)), (f), (m))
+#endif
 
 void metrics_lanes_init(MetricsLanes *ml)
 {
@@ -102,22 +112,23 @@ void metrics_lanes_detach(MetricsLanes *ml, int l)
 
 /* the body of metrics_lanes_add for the lanes in act; full: act is every
  * lane (a constant, so that the selects fold away in the common case) */
-static inline __attribute__((always_inline)) void add(MetricsLanes *ml, vlane_mask act, int full, const vlane *FT,
-                                                      const vlane *D)
+ML_TARGET static inline __attribute__((always_inline)) void add(MetricsLanes *ml, vlane_mask act, int full,
+                                                                const vlane *FT, const vlane *D)
 {
     const vlane nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
     const int nt = ml->ntyre, nc = nt + ml->naxle;
     if (full) act = ~(vlane_mask){ 0 };
     uint32_t *hist[LANES];
+    int on[LANES];
     for (int l = 0; l < LANES; l++) {
-        int on = act[l] != 0;
-        hist[l] = on ? ml->m[l]->hist : NULL;
-        if (on) ml->m[l]->n++;
+        on[l] = act[l] != 0;
+        hist[l] = on[l] ? ml->m[l]->hist : NULL;
+        if (on[l]) ml->m[l]->n++;
     }
-    /* the bin of a sample counted apart: the row's spare one; -1 for a lane
-     * that does not sample */
-    const vlane idle = sel(act, nb, ((vlane){ -1.0, -1.0, -1.0, -1.0 }));
-    for (int c = 0; c < nc; c++) {
+    /* the row of channel c and the bin in it, as one index (below 2^31) */
+    vlane_int off = { 0, 0, 0, 0 };
+    const vlane_int hrow = { METRICS_HROW, METRICS_HROW, METRICS_HROW, METRICS_HROW };
+    for (int c = 0; c < nc; c++, off += hrow) {
         vlane f;
         if (c < nt) f = FT[c];
         else {
@@ -131,30 +142,28 @@ static inline __attribute__((always_inline)) void add(MetricsLanes *ml, vlane_ma
         }
         vlane e = f - ml->Fs[c];
         ml->sumsq[c] = sel(act, ml->sumsq[c] + e * e, ml->sumsq[c]);
-        vlane_mask lt = (vlane_mask)(f < ml->min[c]) & act, gt = (vlane_mask)(f > ml->max[c]) & act;
-        ml->min[c] = sel(lt, f, ml->min[c]);
-        ml->max[c] = sel(gt, f, ml->max[c]);
+        ml->min[c] = sel(act, vmin(f, ml->min[c]), ml->min[c]);
+        ml->max[c] = sel(act, vmax(f, ml->max[c]), ml->max[c]);
         vlane_mask zero = (vlane_mask)(f <= 0.0);
         vlane u = f * ml->inv_bin_Fs[c];
         vlane_mask below = (vlane_mask)(u < nb), bin = below & ~zero & act;
         ml->zeros[c] -= zero & act;
         ml->over[c] -= ~below & ~zero & act;
-        /* a binned lane's bin from its in-range u */
-        vlane_int ix = __builtin_convertvector(sel(bin, u, idle), vlane_int);
-        const size_t off = (size_t)c * METRICS_HROW;
+        /* a binned lane's bin from its in-range u; a sample counted apart
+         * goes to the row's spare bin */
+        vlane_int ix = __builtin_convertvector(sel(bin, u, nb), vlane_int) + off;
 #pragma GCC unroll 4
         for (int l = 0; l < LANES; l++)
-            if (full || ix[l] >= 0) hist[l][off + (size_t)ix[l]]++;
+            if (full || on[l]) hist[l][(uint32_t)ix[l]]++;
     }
     for (int k = 0; k < ml->nsusp; k++) {
         vlane d = D[k];
         ml->bump[k] -= (vlane_mask)(d > ml->fd[k]) & act;
-        vlane_mask gt = (vlane_mask)(d > ml->dmax[k]) & act;
-        ml->dmax[k] = sel(gt, d, ml->dmax[k]);
+        ml->dmax[k] = sel(act, vmax(d, ml->dmax[k]), ml->dmax[k]);
     }
 }
 
-ML_CLONES void metrics_lanes_add(MetricsLanes *ml, int mask, const vlane *FT, const vlane *D)
+ML_TARGET void metrics_lanes_add(MetricsLanes *ml, int mask, const vlane *FT, const vlane *D)
 {
     vlane_mask act;
     int full = 1;
