@@ -84,6 +84,7 @@ static inline void add_chan(Metrics *m, int c, double F)
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
 #define METRICS_AVX2 1
+#include <immintrin.h>
 typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
 typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));   /* 0 or all bits */
 typedef int v4i __attribute__((vector_size(4 * sizeof(int))));
@@ -100,6 +101,7 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
     size_t *zeros = m->zeros, *over = m->over, *bump = m->bump;
     const int np = m->npad, nsp = m->nspad;
     const v4d nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
+    const v4i rows = { 0, METRICS_HROW, 2 * METRICS_HROW, 3 * METRICS_HROW };   /* the four channels' rows */
     uint32_t *row = m->hist;
     for (int c = 0; c < np; c += 4, row += 4 * METRICS_HROW) {
         v4d f, fs, inv, sq, mn, mx;
@@ -114,19 +116,19 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
         memcpy(&ov, over + c, sizeof ov);
         v4d e = f - fs;
         sq += e * e;
-        v4m lt = (v4m)(f < mn), gt = (v4m)(f > mx);
-        mn = (v4d)(((v4m)f & lt) | ((v4m)mn & ~lt));
-        mx = (v4d)(((v4m)f & gt) | ((v4m)mx & ~gt));
+        /* minpd, maxpd: f < mn ? f : mn and f > mx ? f : mx, add_chan's "if" */
+        mn = (v4d)_mm256_min_pd((__m256d)f, (__m256d)mn);
+        mx = (v4d)_mm256_max_pd((__m256d)f, (__m256d)mx);
         v4m zero = (v4m)(f <= 0.0);
         v4d u = f * inv;
         v4m below = (v4m)(u < nb), bin = below & ~zero;
         zs -= zero;
         ov -= ~below & ~zero;
-        v4i ix = __builtin_convertvector((v4d)(((v4m)u & bin) | ((v4m)nb & ~bin)), v4i);
-        row[ix[0]]++;
-        row[METRICS_HROW + ix[1]]++;
-        row[2 * METRICS_HROW + ix[2]]++;
-        row[3 * METRICS_HROW + ix[3]]++;
+        v4i ix = __builtin_convertvector((v4d)(((v4m)u & bin) | ((v4m)nb & ~bin)), v4i) + rows;
+        row[(uint32_t)ix[0]]++;
+        row[(uint32_t)ix[1]]++;
+        row[(uint32_t)ix[2]]++;
+        row[(uint32_t)ix[3]]++;
         memcpy(sumsq + c, &sq, sizeof sq);
         memcpy(min + c, &mn, sizeof mn);
         memcpy(max + c, &mx, sizeof mx);
@@ -140,9 +142,8 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
         memcpy(&fd, fdk + k, sizeof fd);
         memcpy(&dm, dmax + k, sizeof dm);
         memcpy(&bu, bump + k, sizeof bu);
-        v4m gt = (v4m)(d > dm);
         bu -= (v4m)(d > fd);
-        dm = (v4d)(((v4m)d & gt) | ((v4m)dm & ~gt));
+        dm = (v4d)_mm256_max_pd((__m256d)d, (__m256d)dm);
         memcpy(dmax + k, &dm, sizeof dm);
         memcpy(bump + k, &bu, sizeof bu);
     }
