@@ -5,11 +5,14 @@
  * lane; when its class is spent and its lanes are empty it takes the next
  * job in the global order, whose class becomes its own.  The lanes step
  * together; each run takes its samples, ends and is checked by sim.c's own
- * code (sim_run.h), so the results are sim_run's. */
+ * code (sim_run.h), and the statistics of its samples on the step grid are
+ * metrics_lanes.c's, which repeats metrics_add lane by lane, so the results
+ * are sim_run's. */
 #include "sim_pool.h"
 #include "batch.h"
 #include "interrupt.h"
 #include "lanes.h"
+#include "metrics_lanes.h"
 #include "sim_run.h"
 #include <pthread.h>
 #include <stdlib.h>
@@ -87,14 +90,62 @@ typedef struct Slot {
     SimRun s;
     size_t job;               /* NONE: idle */
     int need_k1;              /* k1 not yet counted for the state in the lane */
+    int attached;             /* its statistics are in the lanes' (Lanes.ml) */
 } Slot;
 
 typedef struct Lanes {
     LaneModel lm;
     Slot slot[LANES];
-    vlane y[VEH_MAXSTATE], k1[VEH_MAXSTATE], yn[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    vlane ybuf[2][VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    vlane *y, *yn;            /* the state and the next one: ybuf's two halves, swapped by a step */
     LaneRoad road[2], mid;
+    MetricsLanes ml;          /* the runs' statistics while they are here */
 } Lanes;
+
+/* the blow-up check of every lane at once: bit l set when a coordinate of
+ * lane l is past SIM_BLOWUP or NaN (|y| <= SIM_BLOWUP fails).  Whole vlanes
+ * with AVX2; on the x86-64 baseline two doubles at a time in SSE2, because
+ * GCC turns a compare of whole vlanes there into one scalar compare and
+ * select per element (callgrind: 2300 instructions a step for the paper
+ * truck, 12% of a batch) */
+static inline __attribute__((always_inline)) int blown_vlanes(const vlane *y, int n)
+{
+    vlane_mask ok = ~(vlane_mask){ 0 };
+    for (int i = 0; i < n; i++) ok &= (vlane_mask)(y[i] >= -SIM_BLOWUP) & (vlane_mask)(y[i] <= SIM_BLOWUP);
+    int bad = 0;
+    for (int l = 0; l < LANES; l++) bad |= (ok[l] == 0) << l;
+    return bad;
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+#define POOL_AVX2 1
+__attribute__((target("avx2"))) static int blown_avx2(const vlane *y, int n) { return blown_vlanes(y, n); }
+#endif
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+typedef char blown_takes_four_lanes[LANES == 4 ? 1 : -1];
+#endif
+
+static int blown(const vlane *y, int n)
+{
+#ifdef POOL_AVX2
+    if (__builtin_cpu_supports("avx2")) return blown_avx2(y, n);
+#endif
+#ifdef __SSE2__
+    const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
+    __m128d ok0 = _mm_cmpeq_pd(lo, lo), ok1 = ok0;
+    for (int i = 0; i < n; i++) {
+        const double *v = (const double *)&y[i];
+        __m128d a = _mm_loadu_pd(v), b = _mm_loadu_pd(v + 2);
+        ok0 = _mm_and_pd(ok0, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
+        ok1 = _mm_and_pd(ok1, _mm_and_pd(_mm_cmpge_pd(b, lo), _mm_cmple_pd(b, hi)));
+    }
+    return ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
+#else
+    return blown_vlanes(y, n);
+#endif
+}
 
 static void lane_idle(Lanes *w, int l)
 {
@@ -107,6 +158,8 @@ static void lane_end(SimPool *p, Lanes *w, int l, int st)
 {
     Slot *sl = &w->slot[l];
     size_t i = sl->job;
+    if (sl->attached) metrics_lanes_detach(&w->ml, l);
+    sl->attached = 0;
     ended(p, i, sim_end(&sl->s, st));
     lane_idle(w, l);
 }
@@ -126,6 +179,7 @@ static void lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
     lanes_road_lane(&w->lm, l, sl->s.t, now);
     sl->job = i;
     sl->need_k1 = 1;
+    sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
 }
 
 /* Run class c in lanes until it is spent and its lanes are empty. */
@@ -133,7 +187,10 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
 {
     const int N = p->jobs[first].veh->nstate, nt = p->jobs[first].veh->ntyre;
     LaneRoad *now = &w->road[0], *end = &w->road[1];
-    for (int l = 0; l < LANES; l++) w->slot[l].job = NONE;
+    w->y = w->ybuf[0];
+    w->yn = w->ybuf[1];
+    for (int l = 0; l < LANES; l++) { w->slot[l].job = NONE; w->slot[l].attached = 0; }
+    metrics_lanes_init(&w->ml);
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
     memset(now, 0, sizeof *now);
     memset(end, 0, sizeof *end);
@@ -153,20 +210,38 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         }
         if (!busy) return;
         lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
-        int freed = 0;
+        int freed = 0, need[LANES] = { 0 }, grid = 0;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
             if (sl->job == NONE) continue;
             if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
-            int over = sl->s.j > sl->s.j1, st = SIM_OK, need = sim_rk4_needs(&sl->s);
-            if (need) {
+            need[l] = sim_rk4_needs(&sl->s);
+            if (need[l] && !(need[l] & SIM_NEED_STEP) && sl->attached) grid |= 1 << l;
+        }
+        /* the statistics of every lane with one sample, on the grid, at once */
+        if (grid) metrics_lanes_add(&w->ml, grid, w->FT, w->D);
+        for (int l = 0; l < LANES; l++) {
+            Slot *sl = &w->slot[l];
+            if (sl->job == NONE) continue;
+            int over = sl->s.j > sl->s.j1, st = SIM_OK, on_grid = grid >> l & 1;
+            if (need[l] == SIM_NEED_ANY) {  /* the common sample: nothing reads it but the statistics */
+                if (!on_grid)
+                    metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
+                over = sim_rk4_took(&sl->s);
+            } else if (need[l]) {
                 /* a lane's values are copied out only where the sample reads them */
                 double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-                if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-                if (need & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
+                if (need[l] & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+                if (need[l] & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
                 for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
                 for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
-                st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+                if (on_grid) st = sim_rk4_took_sample(&sl->s, y, k1, FT, D, &over);
+                else {
+                    /* off the grid or several: sim.c's own loop, on the run's own statistics */
+                    if (sl->attached) metrics_lanes_detach(&w->ml, l);
+                    st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+                    if (sl->attached) sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
+                }
             }
             if (st != SIM_OK || over) { lane_end(p, w, l, st); freed = 1; }
         }
@@ -184,11 +259,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         lanes_road(&w->lm, tm, &w->mid);
         lanes_road(&w->lm, te, end);
         lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
-        memcpy(w->y, w->yn, (size_t)N * sizeof w->y[0]);
-        /* the blow-up check of every lane at once: |y| <= SIM_BLOWUP, NaN fails */
-        vlane_mask ok = ~(vlane_mask){ 0 };
-        for (int i = 0; i < N; i++) ok &= (vlane_mask)(w->y[i] >= -SIM_BLOWUP) & (vlane_mask)(w->y[i] <= SIM_BLOWUP);
-        vlane_mask bad = ~ok;
+        vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
+        int bad = blown(w->y, N);
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
@@ -197,8 +269,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
             if (tn[l] != te[l]) lanes_road_lane(&w->lm, l, tn[l], now);
             double y[VEH_MAXSTATE];
-            if (bad[l]) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-            int st = sim_rk4_stepped(&sl->s, bad[l] ? y : NULL);
+            if (bad >> l & 1) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+            int st = sim_rk4_stepped(&sl->s, bad >> l & 1 ? y : NULL);
             if (st != SIM_OK) lane_end(p, w, l, st);
             else sl->need_k1 = 1;
         }
