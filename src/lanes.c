@@ -269,12 +269,12 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m)
 
 void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in)
 {
-    const int nt = lm->layout->ntyre;
-    ModelRoad r;
-    if (lm->m[l]) model_road(lm->m[l], t, &r);
-    for (int k = 0; k < nt; k++) {
-        in->r[k][l] = lm->m[l] ? r.r[k] : 0.0;
-        in->rd[k][l] = lm->m[l] ? r.rd[k] : 0.0;
+    /* straight into the lane's column: r[k][l] is double k * LANES + l */
+    double *r = (double *)(void *)in->r + l, *rd = (double *)(void *)in->rd + l;
+    if (lm->m[l]) {
+        model_road_strided(lm->m[l], t, r, rd, LANES);
+    } else {
+        for (int k = 0; k < lm->layout->ntyre; k++) r[k * LANES] = rd[k * LANES] = 0.0;
     }
 }
 

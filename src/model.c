@@ -100,31 +100,86 @@ static inline void tyre_road(const Vehicle *v, const Road *r, int k, double x, d
     }
 }
 
-void model_road(const Model *m, double t, ModelRoad *in)
+/* two doubles, one per track, each computed as a scalar would be (SSE2) */
+typedef double v2d __attribute__((vector_size(2 * sizeof(double))));
+typedef long long v2i __attribute__((vector_size(2 * sizeof(long long))));
+
+/* model_road for a vehicle with footprints: tyre_road per tyre, but a
+ * mirror pair without footprint reads both tracks at its one x */
+static void road_general(const Model *m, double t, double *r, double *rd, ptrdiff_t stride)
 {
     const Vehicle *v = m->veh;
     double vt = m->v * t;
-    if (!m->road) {
-        for (int k = 0; k < v->ntyre; k++) in->r[k] = in->rd[k] = 0.0;
-        return;
-    }
     for (int u = 0; u < v->ntunit; u++) {
         int k = v->tu[u].e;
         double x = vt - v->toff[k], h[2], dh[2];
         if (v->tu[u].pair && v->tL[k] == 0.0) {
-            /* a mirror pair: one x, the two tracks (ttrack[k] and the other) */
             road_eval2(m->road, x, &h[0], &dh[0], &h[1], &dh[1]);
             int s = v->ttrack[k];
-            in->r[k] = h[s]; in->rd[k] = m->v * dh[s];
-            in->r[k + 1] = h[1 - s]; in->rd[k + 1] = m->v * dh[1 - s];
+            r[k * stride] = h[s]; rd[k * stride] = m->v * dh[s];
+            r[(k + 1) * stride] = h[1 - s]; rd[(k + 1) * stride] = m->v * dh[1 - s];
         } else {
             for (int j = 0; j <= v->tu[u].pair; j++) {
                 tyre_road(v, m->road, k + j, x, &h[0], &dh[0]);
-                in->r[k + j] = h[0];
-                in->rd[k + j] = m->v * dh[0];
+                r[(k + j) * stride] = h[0];
+                rd[(k + j) * stride] = m->v * dh[0];
             }
         }
     }
+}
+
+void model_road_strided(const Model *m, double t, double *r, double *rd, ptrdiff_t stride)
+{
+    const Vehicle *v = m->veh;
+    const Road *road = m->road;
+    if (!road) {
+        for (int k = 0; k < v->ntyre; k++) r[k * stride] = rd[k * stride] = 0.0;
+        return;
+    }
+    if (!v->tplain) { road_general(m, t, r, rd, stride); return; }
+    /* no footprint: every unit reads both tracks at its one x (road_eval2,
+     * inline, with the road's numbers in locals, as the stores could alias
+     * any double read through a pointer); a single tyre keeps its own
+     * track's values, which are road_eval's */
+    const double V = m->v, vt = V * t;
+    const double inv_dx = road->inv_dx, dx = road->dx, umax = (double)(long long)(road->n - 1);
+    const v2d hend = { road->h[0][road->n - 1], road->h[1][road->n - 1] };
+    const double *cf = road->cf;
+    for (int u = 0; u < v->ntunit; u++) {
+        const int k = v->tu[u].e;
+        double x = vt - v->toff[k];
+        v2d h, dh;
+        if (!(x > 0.0)) {
+            h = dh = (v2d){ 0.0, 0.0 };
+        } else {
+            double uu = x * inv_dx;
+            if (uu >= umax) {
+                h = hend;
+                dh = (v2d){ 0.0, 0.0 };
+            } else {
+                long long i = (long long)uu;
+                double tt = (uu - (double)i) * dx;
+                const double *c = cf + 8 * i;
+                /* c[j] is track 0's, c[4 + j] track 1's */
+                v2d c0 = { c[0], c[4] }, c1 = { c[1], c[5] }, c2 = { c[2], c[6] }, c3 = { c[3], c[7] };
+                v2d T = { tt, tt }, T3 = T * 3.0;
+                h = c0 + T * (c1 + T * (c2 + T * c3));
+                dh = c1 + T * (2.0 * c2 + T3 * c3);
+            }
+        }
+        v2d hd = V * dh;
+        if (v->ttrack[k]) {
+            h = __builtin_shuffle(h, (v2i){ 1, 0 });
+            hd = __builtin_shuffle(hd, (v2i){ 1, 0 });
+        }
+        r[k * stride] = h[0]; rd[k * stride] = hd[0];
+        if (v->tu[u].pair) { r[(k + 1) * stride] = h[1]; rd[(k + 1) * stride] = hd[1]; }
+    }
+}
+
+void model_road(const Model *m, double t, ModelRoad *in)
+{
+    model_road_strided(m, t, in->r, in->rd, 1);
 }
 
 void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT, double *D)

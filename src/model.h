@@ -29,6 +29,9 @@ void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT
  * y, dy, FT and D must not overlap. */
 typedef struct ModelRoad { double r[VEH_MAXTYRE], rd[VEH_MAXTYRE]; } ModelRoad;
 void model_road(const Model *m, double t, ModelRoad *in);
+/* model_road's values written to r[k * stride] and rd[k * stride] for tyre k:
+ * stride 1 is a ModelRoad's layout, LANES one lane of lanes.h's LaneRoad */
+void model_road_strided(const Model *m, double t, double *r, double *rd, ptrdiff_t stride);
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D);
 

@@ -66,13 +66,15 @@ Road *road_add(const Road *a, const Road *b, char *err, size_t errlen);
 static inline double road_length(const Road *r) { return (double)(r->n - 1) * r->dx; }
 
 /* Height and slope of track `side` at x (m).  x < 0: 0, 0 (flat approach);
- * x past the last sample: the last height, slope 0.  NaN: 0, 0. */
+ * x past the last sample: the last height, slope 0.  NaN: 0, 0.
+ * The index conversions go through long long (one instruction each, where
+ * size_t's take a dozen): exact, as 0 <= u < n - 1 is far below 2^53. */
 static inline void road_eval(const Road *r, int side, double x, double *h, double *dh)
 {
     if (!(x > 0.0)) { *h = 0.0; *dh = 0.0; return; }       /* NaN too: never (size_t)NaN */
     double u = x * r->inv_dx;
-    if (u >= (double)(r->n - 1)) { *h = r->h[side][r->n - 1]; *dh = 0.0; return; }
-    size_t i = (size_t)u;
+    if (u >= (double)(long long)(r->n - 1)) { *h = r->h[side][r->n - 1]; *dh = 0.0; return; }
+    long long i = (long long)u;
     double t = (u - (double)i) * r->dx;
     const double *c = r->cf + 8 * i + 4 * side;
     double b = c[1], c2 = c[2], c3 = c[3];
@@ -86,11 +88,11 @@ static inline void road_eval2(const Road *r, double x, double *h0, double *dh0, 
 {
     if (!(x > 0.0)) { *h0 = *dh0 = *h1 = *dh1 = 0.0; return; }
     double u = x * r->inv_dx;
-    if (u >= (double)(r->n - 1)) {
+    if (u >= (double)(long long)(r->n - 1)) {
         *h0 = r->h[0][r->n - 1]; *h1 = r->h[1][r->n - 1]; *dh0 = *dh1 = 0.0;
         return;
     }
-    size_t i = (size_t)u;
+    long long i = (long long)u;
     double t = (u - (double)i) * r->dx;
     const double *c = r->cf + 8 * i;
     *h0 = c[0] + t * (c[1] + t * (c[2] + t * c[3]));

@@ -407,6 +407,8 @@ Vehicle *vehicle_new(const VehDesc *src, char *err, size_t errlen)
     for (int a = 0; a < v->naxle; a++) v->axle_FS[a] = 0.0;
     for (int t = 0; t < d->ntyre; t++) v->axle_FS[v->taxle[t]] += v->tFS[t];
     find_pairs(v);
+    v->tplain = 1;
+    for (int t = 0; t < v->ntyre; t++) if (v->tL[t] != 0.0) v->tplain = 0;
     build_gather(v);
     return v;
 }

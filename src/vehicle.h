@@ -106,6 +106,8 @@ typedef struct Vehicle {
     int nlunit, lunit[VEH_MAXLINK], lpair[VEH_MAXLINK];
     int ntunit, tunit[VEH_MAXTYRE], tpair[VEH_MAXTYRE];
     VehUnit lu[VEH_MAXLINK], tu[VEH_MAXTYRE];
+    int tplain;                         /* 1: no tyre has a footprint (every tL 0), so the
+                                         * road is read at one x per unit (model_road) */
     /* J^T F as a gather: the generalised force of DOF i is the sum over
      * j in [gstart[i], gstart[i+1]) of gcoef[j] * SR[gslot[j]], where SR
      * holds each unit's sum S (slot 2u) and difference R (slot 2u + 1),
