@@ -217,14 +217,18 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     lm->ng = layout->gw ? 4 * layout->ndof : layout->gstart[layout->ndof];
     size_t nv = (size_t)lm->ng + (size_t)layout->ndof;
     size_t units = (size_t)(layout->nlunit + layout->ntunit);
-    size_t bytes = units * sizeof(LaneUnit) + nv * sizeof(vlane) + (size_t)layout->nlunit + 1;
+    size_t bytes = units * sizeof(LaneUnit) + (nv + 2 * (size_t)layout->ntunit) * sizeof(vlane)
+                 + (size_t)(layout->nlunit + layout->ntunit) + 1;
     if (posix_memalign(&lm->mem, 64, bytes) != 0) { lm->mem = NULL; return -1; }
     memset(lm->mem, 0, bytes);
     lm->lu = lm->mem;
     lm->tu = lm->lu + layout->nlunit;
     lm->g = (vlane *)(void *)(lm->tu + layout->ntunit);
     lm->inv_mass = lm->g + lm->ng;
-    lm->fric = (unsigned char *)(lm->inv_mass + layout->ndof);
+    lm->rtoff = lm->inv_mass + layout->ndof;
+    lm->rswap = (vlane_mask *)(void *)(lm->rtoff + layout->ntunit);
+    lm->fric = (unsigned char *)(lm->rswap + layout->ntunit);
+    lm->rswapany = lm->fric + layout->nlunit;
     for (int l = 0; l < LANES; l++) lanemodel_set(lm, l, NULL);
     return 0;
 }
@@ -234,6 +238,8 @@ void lanemodel_free(LaneModel *lm)
     free(lm->mem);
     memset(lm, 0, sizeof *lm);
 }
+
+static void set_road(LaneModel *lm, int l, const Model *m);
 
 static void set_unit(LaneUnit *P, const VehUnit *U, int l)
 {
@@ -265,6 +271,35 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m)
         lm->fric[k] = 0;
         for (int j = 0; j < LANES; j++) lm->fric[k] |= lm->lu[k].fr[j] != 0.0;
     }
+    set_road(lm, l, m);
+}
+
+/* what lanes_road reads of lane l: its road's numbers, or harmless ones
+ * (a pointer to zeros, to read at index 0) when it reads no road in vectors */
+static void set_road(LaneModel *lm, int l, const Model *m)
+{
+    static const double zeros[8];
+    const Vehicle *v = m ? m->veh : lm->layout;
+    const Road *r = m ? m->road : NULL;
+    /* vectors: no footprint, and an index that the 32-bit conversion holds */
+    int vec = r && v->tplain && r->n - 1 < 0x7fffffff;
+    lm->rone &= ~(1 << l);
+    if (r && !vec) lm->rone |= 1 << l;
+    lm->rlive[l] = vec ? -1 : 0;
+    lm->rv[l] = vec ? m->v : 0.0;
+    lm->rinv_dx[l] = vec ? r->inv_dx : 0.0;
+    lm->rdx[l] = vec ? r->dx : 0.0;
+    lm->rumax[l] = vec ? (double)(long long)(r->n - 1) : 1.0;
+    lm->rhend[0][l] = vec ? r->h[0][r->n - 1] : 0.0;
+    lm->rhend[1][l] = vec ? r->h[1][r->n - 1] : 0.0;
+    lm->rcf[l] = vec ? r->cf : zeros;
+    for (int u = 0; u < v->ntunit; u++) {
+        int k = v->tu[u].e;
+        lm->rtoff[u][l] = v->toff[k];
+        lm->rswap[u][l] = v->ttrack[k] ? -1 : 0;
+        lm->rswapany[u] = 0;
+        for (int j = 0; j < LANES; j++) lm->rswapany[u] |= lm->rswap[u][j] != 0;
+    }
 }
 
 void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in)
@@ -278,7 +313,77 @@ void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in)
     }
 }
 
+/* A vlane from 4 doubles anywhere (an unaligned load). */
+LANES_INLINE vlane load4(const double *p)
+{
+    vlane x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+typedef int vidx __attribute__((vector_size(LANES * sizeof(int))));
+typedef long long vsel __attribute__((vector_size(LANES * sizeof(long long))));
+
+/* one track's cubic (road_eval's) in every lane at tt: p[l] points to lane
+ * l's four coefficients, transposed into one vector per coefficient */
+LANES_INLINE void piece_v(const double *p0, const double *p1, const double *p2, const double *p3, vlane tt,
+                          vlane *h, vlane *dh)
+{
+    vlane a0 = load4(p0), a1 = load4(p1), a2 = load4(p2), a3 = load4(p3);
+    vlane e0 = __builtin_shuffle(a0, a1, (vsel){ 0, 4, 2, 6 }), o0 = __builtin_shuffle(a0, a1, (vsel){ 1, 5, 3, 7 });
+    vlane e1 = __builtin_shuffle(a2, a3, (vsel){ 0, 4, 2, 6 }), o1 = __builtin_shuffle(a2, a3, (vsel){ 1, 5, 3, 7 });
+    vlane c0 = __builtin_shuffle(e0, e1, (vsel){ 0, 1, 4, 5 }), c2 = __builtin_shuffle(e0, e1, (vsel){ 2, 3, 6, 7 });
+    vlane c1 = __builtin_shuffle(o0, o1, (vsel){ 0, 1, 4, 5 }), c3 = __builtin_shuffle(o0, o1, (vsel){ 2, 3, 6, 7 });
+    *h = c0 + tt * (c1 + tt * (c2 + tt * c3));
+    *dh = c1 + tt * (2.0 * c2 + tt * 3.0 * c3);
+}
+
+/* model_road_strided's plain loop (road_eval2 per unit) in every lane at
+ * once, the same operations on the same values lane by lane: x = vt - toff,
+ * flat before the start, the last heights past the end, else the spline
+ * piece's cubic; then the lanes with footprints one by one.  A lane that
+ * reads no road here has speed 0 and fails x > 0, so it gets 0 and 0 * 0. */
+LANES_CLONES
 void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
 {
-    for (int l = 0; l < LANES; l++) lanes_road_lane(lm, l, t[l], in);
+    const Vehicle *v = lm->layout;
+    const vlane V = lm->rv, inv_dx = lm->rinv_dx, dx = lm->rdx, umax = lm->rumax;
+    const vmask live = lm->rlive;   /* others: speed 0, harmless numbers */
+    const vlane zero = splat(0.0);
+    vlane tl = load4(t);
+    vlane vt = V * tl;
+    for (int u = 0; u < v->ntunit; u++) {
+        const int k = v->tu[u].e;
+        vlane x = vt - lm->rtoff[u];
+        vmask pos = (x > 0.0) & live;
+        vlane uu = x * inv_dx;
+        vmask mid = pos & ~(vmask)(uu >= umax);
+        vlane us = sel(mid, uu, zero);
+        vidx i = __builtin_convertvector(us, vidx);
+        vlane tt = (us - __builtin_convertvector(i, vlane)) * dx;
+        const double *p0 = lm->rcf[0] + 8 * (ptrdiff_t)i[0], *p1 = lm->rcf[1] + 8 * (ptrdiff_t)i[1];
+        const double *p2 = lm->rcf[2] + 8 * (ptrdiff_t)i[2], *p3 = lm->rcf[3] + 8 * (ptrdiff_t)i[3];
+        vlane h0, dh0, h1, dh1;
+        piece_v(p0, p1, p2, p3, tt, &h0, &dh0);
+        piece_v(p0 + 4, p1 + 4, p2 + 4, p3 + 4, tt, &h1, &dh1);
+        h0 = sel(mid, h0, sel(pos, lm->rhend[0], zero));
+        h1 = sel(mid, h1, sel(pos, lm->rhend[1], zero));
+        vlane hd0 = V * sel(mid, dh0, zero), hd1 = V * sel(mid, dh1, zero);
+        if (lm->rswapany[u]) {
+            vmask sw = lm->rswap[u];
+            vlane g0 = sel(sw, h1, h0), g1 = sel(sw, h0, h1), gd0 = sel(sw, hd1, hd0), gd1 = sel(sw, hd0, hd1);
+            h0 = g0; h1 = g1; hd0 = gd0; hd1 = gd1;
+        }
+        in->r[k] = h0;
+        in->rd[k] = hd0;
+        if (v->tu[u].pair) {
+            in->r[k + 1] = h1;
+            in->rd[k + 1] = hd1;
+        }
+    }
+    /* lanes with no road (idle or flat) got 0 above, as model_road gives;
+     * the lanes with footprints are read one by one */
+    if (lm->rone)
+        for (int l = 0; l < LANES; l++)
+            if (lm->rone >> l & 1) lanes_road_lane(lm, l, t[l], in);
 }

@@ -30,6 +30,16 @@ typedef struct LaneModel {
     vlane *g;                /* gather coefficients (gpcoef or gcoef) */
     vlane *inv_mass;         /* per DOF (the unpadded gather only) */
     unsigned char *fric;     /* per link unit: 1 when any lane has friction there */
+    /* the road reads of lanes_road, all lanes at once: each lane's speed and
+     * road numbers (lanemodel_set; a lane that reads no road here holds
+     * harmless values and is masked off) */
+    vlane rv, rinv_dx, rdx, rumax, rhend[2];
+    vlane_mask rlive;        /* lanes read in vectors: a road, no footprint */
+    const double *rcf[LANES];
+    vlane *rtoff;            /* per tyre unit: the offset of its first tyre */
+    vlane_mask *rswap;       /* per tyre unit: lanes whose first tyre is on track 1 */
+    unsigned char *rswapany; /* per tyre unit: 1 when any lane's rswap is set */
+    int rone;                /* bit l: lane l reads its road by model_road_strided (footprints) */
     void *mem;
 } LaneModel;
 
@@ -46,8 +56,9 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout);
 void lanemodel_free(LaneModel *lm);
 
 /* Put run m (its vehicle compatible with the layout; m must live while the
- * lane holds it) into lane l, or idle the lane (m NULL: the layout's
- * numbers on a flat road, so an idle lane computes finite values). */
+ * lane holds it, and its numbers, road and speed are read here: set the
+ * lane again if they change) into lane l, or idle the lane (m NULL: the
+ * layout's numbers on a flat road, so an idle lane computes finite values). */
 void lanemodel_set(LaneModel *lm, int l, const Model *m);
 
 /* The road under every tyre of every busy lane at its own time t[l]
