@@ -6,6 +6,7 @@
  * ISO C, so no multiply-add is contracted; the AVX2 clone has no FMA.) */
 #include "lanes.h"
 #include <float.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -292,7 +293,7 @@ static void set_road(LaneModel *lm, int l, const Model *m)
     lm->rumax[l] = vec ? (double)(long long)(r->n - 1) : 1.0;
     lm->rhend[0][l] = vec ? r->h[0][r->n - 1] : 0.0;
     lm->rhend[1][l] = vec ? r->h[1][r->n - 1] : 0.0;
-    lm->rcf[l] = vec ? r->cf : zeros;
+    lm->rcf[l] = (long long)(intptr_t)(vec ? r->cf : zeros);
     for (int u = 0; u < v->ntunit; u++) {
         int k = v->tu[u].e;
         lm->rtoff[u][l] = v->toff[k];
@@ -361,8 +362,10 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
         vlane us = sel(mid, uu, zero);
         vidx i = __builtin_convertvector(us, vidx);
         vlane tt = (us - __builtin_convertvector(i, vlane)) * dx;
-        const double *p0 = lm->rcf[0] + 8 * (ptrdiff_t)i[0], *p1 = lm->rcf[1] + 8 * (ptrdiff_t)i[1];
-        const double *p2 = lm->rcf[2] + 8 * (ptrdiff_t)i[2], *p3 = lm->rcf[3] + 8 * (ptrdiff_t)i[3];
+        /* the pieces' addresses, cf + 8 i, in one vector of integers */
+        vsel a = lm->rcf + (__builtin_convertvector(i, vsel) << 6);
+        const double *p0 = (const double *)(intptr_t)a[0], *p1 = (const double *)(intptr_t)a[1];
+        const double *p2 = (const double *)(intptr_t)a[2], *p3 = (const double *)(intptr_t)a[3];
         vlane h0, dh0, h1, dh1;
         piece_v(p0, p1, p2, p3, tt, &h0, &dh0);
         piece_v(p0 + 4, p1 + 4, p2 + 4, p3 + 4, tt, &h1, &dh1);

@@ -35,7 +35,7 @@ typedef struct LaneModel {
      * harmless values and is masked off) */
     vlane rv, rinv_dx, rdx, rumax, rhend[2];
     vlane_mask rlive;        /* lanes read in vectors: a road, no footprint */
-    const double *rcf[LANES];
+    vlane_mask rcf;          /* each lane's road->cf, as an integer (addresses in vectors) */
     vlane *rtoff;            /* per tyre unit: the offset of its first tyre */
     vlane_mask *rswap;       /* per tyre unit: lanes whose first tyre is on track 1 */
     unsigned char *rswapany; /* per tyre unit: 1 when any lane's rswap is set */
