@@ -282,8 +282,7 @@ static void set_road(LaneModel *lm, int l, const Model *m)
     static const double zeros[8];
     const Vehicle *v = m ? m->veh : lm->layout;
     const Road *r = m ? m->road : NULL;
-    /* vectors: no footprint, and an index that the 32-bit conversion holds */
-    int vec = r && v->tplain && r->n - 1 < 0x7fffffff;
+    int vec = r && v->tplain;   /* vectors: no footprint */
     lm->rone &= ~(1 << l);
     if (r && !vec) lm->rone |= 1 << l;
     lm->rlive[l] = vec ? -1 : 0;
@@ -322,7 +321,6 @@ LANES_INLINE vlane load4(const double *p)
     return x;
 }
 
-typedef int vidx __attribute__((vector_size(LANES * sizeof(int))));
 typedef long long vsel __attribute__((vector_size(LANES * sizeof(long long))));
 
 /* one track's cubic (road_eval's) in every lane at tt: p[l] points to lane
@@ -360,10 +358,16 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
         vlane uu = x * inv_dx;
         vmask mid = pos & ~(vmask)(uu >= umax);
         vlane us = sel(mid, uu, zero);
-        vidx i = __builtin_convertvector(us, vidx);
-        vlane tt = (us - __builtin_convertvector(i, vlane)) * dx;
+        /* i = (size_t)us and (double)i without conversions (0 <= us < 2^52):
+         * adding 2^52 rounds us to an integer whose bits hold it, one too
+         * many when it rounded up; the comparison's mask is -1 there */
+        vlane kk = us + 0x1p52, ri = kk - 0x1p52;
+        vmask up = ri > us;
+        vlane fi = ri - (vlane)((vbits)up & (vbits)splat(1.0));
+        vsel i = ((vsel)kk - 0x4330000000000000LL) + up;
+        vlane tt = (us - fi) * dx;
         /* the pieces' addresses, cf + 8 i, in one vector of integers */
-        vsel a = lm->rcf + (__builtin_convertvector(i, vsel) << 6);
+        vsel a = lm->rcf + (i << 6);
         const double *p0 = (const double *)(intptr_t)a[0], *p1 = (const double *)(intptr_t)a[1];
         const double *p2 = (const double *)(intptr_t)a[2], *p3 = (const double *)(intptr_t)a[3];
         vlane h0, dh0, h1, dh1;
