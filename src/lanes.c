@@ -323,18 +323,30 @@ LANES_INLINE vlane load4(const double *p)
 
 typedef long long vsel __attribute__((vector_size(LANES * sizeof(long long))));
 
-/* one track's cubic (road_eval's) in every lane at tt: p[l] points to lane
- * l's four coefficients, transposed into one vector per coefficient */
-LANES_INLINE void piece_v(const double *p0, const double *p1, const double *p2, const double *p3, vlane tt,
-                          vlane *h, vlane *dh)
+/* the transpose of rows a0..a3: t[j] = (a0[j], a1[j], a2[j], a3[j]) */
+LANES_INLINE void transpose4(vlane a0, vlane a1, vlane a2, vlane a3, vlane t[4])
 {
-    vlane a0 = load4(p0), a1 = load4(p1), a2 = load4(p2), a3 = load4(p3);
     vlane e0 = __builtin_shuffle(a0, a1, (vsel){ 0, 4, 2, 6 }), o0 = __builtin_shuffle(a0, a1, (vsel){ 1, 5, 3, 7 });
     vlane e1 = __builtin_shuffle(a2, a3, (vsel){ 0, 4, 2, 6 }), o1 = __builtin_shuffle(a2, a3, (vsel){ 1, 5, 3, 7 });
-    vlane c0 = __builtin_shuffle(e0, e1, (vsel){ 0, 1, 4, 5 }), c2 = __builtin_shuffle(e0, e1, (vsel){ 2, 3, 6, 7 });
-    vlane c1 = __builtin_shuffle(o0, o1, (vsel){ 0, 1, 4, 5 }), c3 = __builtin_shuffle(o0, o1, (vsel){ 2, 3, 6, 7 });
-    *h = c0 + tt * (c1 + tt * (c2 + tt * c3));
-    *dh = c1 + tt * (2.0 * c2 + tt * 3.0 * c3);
+    t[0] = __builtin_shuffle(e0, e1, (vsel){ 0, 1, 4, 5 });
+    t[2] = __builtin_shuffle(e0, e1, (vsel){ 2, 3, 6, 7 });
+    t[1] = __builtin_shuffle(o0, o1, (vsel){ 0, 1, 4, 5 });
+    t[3] = __builtin_shuffle(o0, o1, (vsel){ 2, 3, 6, 7 });
+}
+
+/* both tracks' cubics (road_eval2's) in every lane at tt: p[l] points to
+ * lane l's piece, its two halves (y, b of both tracks; c2, c3) transposed
+ * into one vector per coefficient and track */
+LANES_INLINE void piece_v(const double *p0, const double *p1, const double *p2, const double *p3, vlane tt,
+                          vlane *h0, vlane *dh0, vlane *h1, vlane *dh1)
+{
+    vlane lo[4], hi[4];
+    transpose4(load4(p0), load4(p1), load4(p2), load4(p3), lo);
+    transpose4(load4(p0 + 4), load4(p1 + 4), load4(p2 + 4), load4(p3 + 4), hi);
+    *h0 = lo[0] + tt * (lo[2] + tt * (hi[0] + tt * hi[2]));
+    *dh0 = lo[2] + tt * (2.0 * hi[0] + tt * 3.0 * hi[2]);
+    *h1 = lo[1] + tt * (lo[3] + tt * (hi[1] + tt * hi[3]));
+    *dh1 = lo[3] + tt * (2.0 * hi[1] + tt * 3.0 * hi[3]);
 }
 
 /* model_road_strided's plain loop (road_eval2 per unit) in every lane at
@@ -371,8 +383,7 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
         const double *p0 = (const double *)(intptr_t)a[0], *p1 = (const double *)(intptr_t)a[1];
         const double *p2 = (const double *)(intptr_t)a[2], *p3 = (const double *)(intptr_t)a[3];
         vlane h0, dh0, h1, dh1;
-        piece_v(p0, p1, p2, p3, tt, &h0, &dh0);
-        piece_v(p0 + 4, p1 + 4, p2 + 4, p3 + 4, tt, &h1, &dh1);
+        piece_v(p0, p1, p2, p3, tt, &h0, &dh0, &h1, &dh1);
         h0 = sel(mid, h0, sel(pos, lm->rhend[0], zero));
         h1 = sel(mid, h1, sel(pos, lm->rhend[1], zero));
         vlane hd0 = V * sel(mid, dh0, zero), hd1 = V * sel(mid, dh1, zero);

@@ -82,8 +82,10 @@ static void road_plain(const Model *m, double t, double *r, double *rd, ptrdiff_
                 long long i = (long long)uu;
                 double tt = (uu - (double)i) * dx;
                 const double *c = cf + 8 * i;
-                /* c[j] is track 0's, c[4 + j] track 1's */
-                v2d c0 = { c[0], c[4] }, c1 = { c[1], c[5] }, c2 = { c[2], c[6] }, c3 = { c[3], c[7] };
+                /* each coefficient of the two tracks side by side (road.h) */
+                v2d c0, c1, c2, c3;
+                memcpy(&c0, c, sizeof c0); memcpy(&c1, c + 2, sizeof c1);
+                memcpy(&c2, c + 4, sizeof c2); memcpy(&c3, c + 6, sizeof c3);
                 v2d T = { tt, tt }, T3 = T * 3.0;
                 h = c0 + T * (c1 + T * (c2 + T * c3));
                 dh = c1 + T * (2.0 * c2 + T3 * c3);

@@ -66,11 +66,11 @@ int road_build_spline(Road *r)
     for (size_t i = 0; i + 1 < r->n; i++)
         for (int s = 0; s < 2; s++) {
             const double *y = r->h[s] + i, *m = r->m[s] + i;
-            double *c = r->cf + 8 * i + 4 * s;
+            double *c = r->cf + 8 * i + s;   /* the tracks interleaved (road.h) */
             c[0] = y[0];
-            c[1] = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
-            c[2] = 0.5 * m[0];
-            c[3] = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
+            c[2] = (y[1] - y[0]) * r->inv_dx - d * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
+            c[4] = 0.5 * m[0];
+            c[6] = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
         }
     return 0;
 }
@@ -318,8 +318,8 @@ Road *road_bump(double height, double length, double at, int sides, int shape,
 /* the integral of the spline piece of interval i from its start to t (0 <= t <= dx) */
 static double piece_integral(const Road *r, int side, size_t i, double t)
 {
-    const double *c = r->cf + 8 * i + 4 * side;
-    double b = c[1], c2 = c[2], c3 = c[3];
+    const double *c = r->cf + 8 * i + side;
+    double b = c[2], c2 = c[4], c3 = c[6];
     return t * (c[0] + t * (0.5 * b + t * (c2 / 3.0 + t * 0.25 * c3)));
 }
 

@@ -16,9 +16,11 @@ typedef struct Road {
     double dx;       /* sample spacing, m (> 0) */
     double *h[2];    /* heights, m, shifted so h[s][0] = 0; [0] left, [1] right */
     double *m[2];    /* spline second derivatives at the samples, m[s][0] = m[s][n-1] = 0 */
-    /* the spline's pieces, for evaluation: interval i (< n - 1) holds at
-     * cf + 8 i + 4 s the cubic y + b t + c2 t^2 + c3 t^3 of track s, so one
-     * evaluation of both tracks reads one 64-byte cache line */
+    /* the spline's pieces, for evaluation: interval i (< n - 1) holds the
+     * cubics y + b t + c2 t^2 + c3 t^3 of both tracks at cf + 8 i,
+     * interleaved as y0 y1 b0 b1 c2_0 c2_1 c3_0 c3_1 (track s every other
+     * double from cf + 8 i + s), so one evaluation of both tracks reads one
+     * 64-byte cache line, each coefficient of the two tracks as one pair */
     double *cf;
     double inv_dx;   /* 1 / dx */
     /* what is known about where it came from (NaN / "" when unknown) */
@@ -76,8 +78,8 @@ static inline void road_eval(const Road *r, int side, double x, double *h, doubl
     if (u >= (double)(long long)(r->n - 1)) { *h = r->h[side][r->n - 1]; *dh = 0.0; return; }
     long long i = (long long)u;
     double t = (u - (double)i) * r->dx;
-    const double *c = r->cf + 8 * i + 4 * side;
-    double b = c[1], c2 = c[2], c3 = c[3];
+    const double *c = r->cf + 8 * i + side;
+    double b = c[2], c2 = c[4], c3 = c[6];
     *h = c[0] + t * (b + t * (c2 + t * c3));
     *dh = b + t * (2.0 * c2 + t * 3.0 * c3);
 }
@@ -95,10 +97,10 @@ static inline void road_eval2(const Road *r, double x, double *h0, double *dh0, 
     long long i = (long long)u;
     double t = (u - (double)i) * r->dx;
     const double *c = r->cf + 8 * i;
-    *h0 = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-    *dh0 = c[1] + t * (2.0 * c[2] + t * 3.0 * c[3]);
-    *h1 = c[4] + t * (c[5] + t * (c[6] + t * c[7]));
-    *dh1 = c[5] + t * (2.0 * c[6] + t * 3.0 * c[7]);
+    *h0 = c[0] + t * (c[2] + t * (c[4] + t * c[6]));
+    *dh0 = c[2] + t * (2.0 * c[4] + t * 3.0 * c[6]);
+    *h1 = c[1] + t * (c[3] + t * (c[5] + t * c[7]));
+    *dh1 = c[3] + t * (2.0 * c[5] + t * 3.0 * c[7]);
 }
 
 /* Integral of track `side` over [a, b] (a <= b), m^2: the exact integral

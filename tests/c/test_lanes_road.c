@@ -29,9 +29,12 @@ static void ref_eval(const Road *r, int side, double x, double *h, double *dh)
     if (u >= (double)(r->n - 1)) { *h = r->h[side][r->n - 1]; *dh = 0.0; return; }
     size_t i = (size_t)u;
     double t = (u - (double)i) * r->dx;
-    const double *c = r->cf + 8 * i + 4 * side;
-    *h = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-    *dh = c[1] + t * (2.0 * c[2] + t * 3.0 * c[3]);
+    /* the piece's coefficients from the samples and second derivatives, as road.c computes them */
+    const double *y = r->h[side] + i, *m = r->m[side] + i;
+    double c0 = y[0], c1 = (y[1] - y[0]) * r->inv_dx - r->dx * (2.0 * m[0] + m[1]) * (1.0 / 6.0);
+    double c2 = 0.5 * m[0], c3 = (m[1] - m[0]) * r->inv_dx * (1.0 / 6.0);
+    *h = c0 + t * (c1 + t * (c2 + t * c3));
+    *dh = c1 + t * (2.0 * c2 + t * 3.0 * c3);
 }
 
 /* the road under every tyre, tyre by tyre (a unit's tyres share its first's x) */
