@@ -32,6 +32,9 @@ void model_road(const Model *m, double t, ModelRoad *in);
 /* model_road's values written to r[k * stride] and rd[k * stride] for tyre k:
  * stride 1 is a ModelRoad's layout, LANES one lane of lanes.h's LaneRoad */
 void model_road_strided(const Model *m, double t, double *r, double *rd, ptrdiff_t stride);
+/* model_road at ta into a and at tb into b (an RK4 step's midpoint and
+ * end), the same values, in fewer instructions than two calls */
+void model_road2(const Model *m, double ta, double tb, ModelRoad *a, ModelRoad *b);
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D);
 

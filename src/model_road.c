@@ -14,6 +14,9 @@
 
 typedef double v2d __attribute__((vector_size(2 * sizeof(double))));
 typedef long long v2i __attribute__((vector_size(2 * sizeof(long long))));
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef long long v4l __attribute__((vector_size(4 * sizeof(long long))));
+#define ROAD_INLINE static inline __attribute__((always_inline))
 
 /* the road under tyre k at x: height and slope (footprint: the mean and its rate) */
 static inline void tyre_road(const Vehicle *v, const Road *r, int k, double x, double *h, double *dh)
@@ -54,50 +57,110 @@ static void road_general(const Model *m, double t, double *r, double *rd, ptrdif
     }
 }
 
-/* every unit of a vehicle without footprints: road_eval2 inline, both
- * tracks in one pair of doubles, with the road's numbers in locals (the
- * stores could alias any double read through a pointer).  The AVX2 build's
- * three-operand instructions save a sixth of the SSE2 build's. */
+/* a road's numbers in locals (the stores could alias any double read
+ * through a pointer) */
+typedef struct RoadNums {
+    double inv_dx, dx, umax;
+    v2d hend;
+    const double *cf;
+} RoadNums;
+
+ROAD_INLINE RoadNums road_nums(const Road *road)
+{
+    return (RoadNums){ road->inv_dx, road->dx, (double)(long long)(road->n - 1),
+                       { road->h[0][road->n - 1], road->h[1][road->n - 1] }, road->cf };
+}
+
+/* road_eval2 at x, inline: both tracks in one pair of doubles */
+ROAD_INLINE void eval_pair(const RoadNums *R, double x, v2d *h, v2d *dh)
+{
+    if (!(x > 0.0)) {
+        *h = *dh = (v2d){ 0.0, 0.0 };
+        return;
+    }
+    double uu = x * R->inv_dx;
+    if (uu >= R->umax) {
+        *h = R->hend;
+        *dh = (v2d){ 0.0, 0.0 };
+        return;
+    }
+    long long i = (long long)uu;
+    double tt = (uu - (double)i) * R->dx;
+    const double *c = R->cf + 8 * i;
+    /* each coefficient of the two tracks side by side (road.h) */
+    v2d c0, c1, c2, c3;
+    memcpy(&c0, c, sizeof c0); memcpy(&c1, c + 2, sizeof c1);
+    memcpy(&c2, c + 4, sizeof c2); memcpy(&c3, c + 6, sizeof c3);
+    v2d T = { tt, tt }, T3 = T * 3.0;
+    *h = c0 + T * (c1 + T * (c2 + T * c3));
+    *dh = c1 + T * (2.0 * c2 + T3 * c3);
+}
+
+/* unit u's tyres from the pair h, hd at its x (track 0, track 1) */
+ROAD_INLINE void put_pair(const Vehicle *v, int u, v2d h, v2d hd, double *r, double *rd, ptrdiff_t stride)
+{
+    const int k = v->tu[u].e;
+    if (v->ttrack[k]) {   /* the unit's first tyre on track 1 */
+        h = __builtin_shuffle(h, (v2i){ 1, 0 });
+        hd = __builtin_shuffle(hd, (v2i){ 1, 0 });
+    }
+    r[k * stride] = h[0]; rd[k * stride] = hd[0];
+    if (v->tu[u].pair) { r[(k + 1) * stride] = h[1]; rd[(k + 1) * stride] = hd[1]; }
+}
+
+/* every unit of a vehicle without footprints, both tracks at its x.  The
+ * AVX2 build's three-operand instructions save a sixth of the SSE2 build's. */
 ROAD_CLONES
 static void road_plain(const Model *m, double t, double *r, double *rd, ptrdiff_t stride)
 {
     const Vehicle *v = m->veh;
-    const Road *road = m->road;
+    const RoadNums R = road_nums(m->road);
     const double V = m->v, vt = V * t;
-    const double inv_dx = road->inv_dx, dx = road->dx, umax = (double)(long long)(road->n - 1);
-    const v2d hend = { road->h[0][road->n - 1], road->h[1][road->n - 1] };
-    const double *cf = road->cf;
+    for (int u = 0; u < v->ntunit; u++) {
+        v2d h, dh;
+        eval_pair(&R, vt - v->toff[v->tu[u].e], &h, &dh);
+        put_pair(v, u, h, V * dh, r, rd, stride);
+    }
+}
+
+/* road_plain at two times: where both x of a unit lie on the road (the
+ * rule, away from its ends) their four cubics (two tracks at each x) share
+ * the vector operations, each lane computed as road_eval2 computes it */
+ROAD_CLONES
+static void road_plain2(const Model *m, double ta, double tb, ModelRoad *a, ModelRoad *b)
+{
+    const Vehicle *v = m->veh;
+    const RoadNums R = road_nums(m->road);
+    const double V = m->v, vta = V * ta, vtb = V * tb;
+    const v4d VV = { V, V, V, V };
     for (int u = 0; u < v->ntunit; u++) {
         const int k = v->tu[u].e;
-        double x = vt - v->toff[k];
-        v2d h, dh;
-        if (!(x > 0.0)) {
-            h = dh = (v2d){ 0.0, 0.0 };
-        } else {
-            double uu = x * inv_dx;
-            if (uu >= umax) {
-                h = hend;
-                dh = (v2d){ 0.0, 0.0 };
-            } else {
-                long long i = (long long)uu;
-                double tt = (uu - (double)i) * dx;
-                const double *c = cf + 8 * i;
-                /* each coefficient of the two tracks side by side (road.h) */
-                v2d c0, c1, c2, c3;
-                memcpy(&c0, c, sizeof c0); memcpy(&c1, c + 2, sizeof c1);
-                memcpy(&c2, c + 4, sizeof c2); memcpy(&c3, c + 6, sizeof c3);
-                v2d T = { tt, tt }, T3 = T * 3.0;
-                h = c0 + T * (c1 + T * (c2 + T * c3));
-                dh = c1 + T * (2.0 * c2 + T3 * c3);
-            }
+        const double xa = vta - v->toff[k], xb = vtb - v->toff[k];
+        const double ua = xa * R.inv_dx, ub = xb * R.inv_dx;
+        /* on the road: x > 0 and u < umax (u is no NaN when x > 0) */
+        if (!(xa > 0.0 && xb > 0.0 && ua < R.umax && ub < R.umax)) {
+            v2d h, dh;
+            eval_pair(&R, xa, &h, &dh);
+            put_pair(v, u, h, V * dh, a->r, a->rd, 1);
+            eval_pair(&R, xb, &h, &dh);
+            put_pair(v, u, h, V * dh, b->r, b->rd, 1);
+            continue;
         }
-        v2d hd = V * dh;
-        if (v->ttrack[k]) {   /* the unit's first tyre on track 1 */
-            h = __builtin_shuffle(h, (v2i){ 1, 0 });
-            hd = __builtin_shuffle(hd, (v2i){ 1, 0 });
-        }
-        r[k * stride] = h[0]; rd[k * stride] = hd[0];
-        if (v->tu[u].pair) { r[(k + 1) * stride] = h[1]; rd[(k + 1) * stride] = hd[1]; }
+        long long ia = (long long)ua, ib = (long long)ub;
+        double tta = (ua - (double)ia) * R.dx, ttb = (ub - (double)ib) * R.dx;
+        const double *pa = R.cf + 8 * ia, *pb = R.cf + 8 * ib;
+        /* lanes: track 0 and 1 at xa, track 0 and 1 at xb; each piece's
+         * halves (y, b of both tracks; c2, c3) are one load each */
+        v4d la, ha, lb, hb;
+        memcpy(&la, pa, sizeof la); memcpy(&ha, pa + 4, sizeof ha);
+        memcpy(&lb, pb, sizeof lb); memcpy(&hb, pb + 4, sizeof hb);
+        v4d c0 = __builtin_shuffle(la, lb, (v4l){ 0, 1, 4, 5 }), c1 = __builtin_shuffle(la, lb, (v4l){ 2, 3, 6, 7 });
+        v4d c2 = __builtin_shuffle(ha, hb, (v4l){ 0, 1, 4, 5 }), c3 = __builtin_shuffle(ha, hb, (v4l){ 2, 3, 6, 7 });
+        v4d T = { tta, tta, ttb, ttb }, T3 = T * 3.0;
+        v4d h = c0 + T * (c1 + T * (c2 + T * c3));
+        v4d hd = VV * (c1 + T * (2.0 * c2 + T3 * c3));
+        put_pair(v, u, (v2d){ h[0], h[1] }, (v2d){ hd[0], hd[1] }, a->r, a->rd, 1);
+        put_pair(v, u, (v2d){ h[2], h[3] }, (v2d){ hd[2], hd[3] }, b->r, b->rd, 1);
     }
 }
 
@@ -116,4 +179,14 @@ void model_road_strided(const Model *m, double t, double *r, double *rd, ptrdiff
 void model_road(const Model *m, double t, ModelRoad *in)
 {
     model_road_strided(m, t, in->r, in->rd, 1);
+}
+
+void model_road2(const Model *m, double ta, double tb, ModelRoad *a, ModelRoad *b)
+{
+    if (m->road && m->veh->tplain) {
+        road_plain2(m, ta, tb, a, b);
+    } else {
+        model_road(m, ta, a);
+        model_road(m, tb, b);
+    }
 }

@@ -1,11 +1,11 @@
-/* test_lanes_road.c — the road reads (model_road, lanes_road,
+/* test_lanes_road.c — the road reads (model_road, model_road2, lanes_road,
  * lanes_road_lane) against a plain reference, road_eval's definition
  * written out with its size_t conversions and tyre_road's footprint mean:
  * every value equal to the last bit, for lanes that mix vehicles (a
  * mirrored one, whose first tyre of a pair is on the right track; one with
  * footprints), roads of other lengths and spacings, a flat road and an idle
  * lane, at times before the start (x <= 0), NaN and infinite times, on the
- * road and past its end. */
+ * road and past its end; so does model_road2 at two times. */
 #include "ctest.h"
 #include "lanes.h"
 #include "road.h"
@@ -92,6 +92,13 @@ static Road *random_road(size_t n, double dx, char *err, size_t errlen)
     return road;
 }
 
+/* a random time: before the start, on the road, past the end; now and then NaN, inf, 0 */
+static double rand_time(void)
+{
+    double u = urand();
+    return u < 0.03 ? NAN : u < 0.05 ? INFINITY : u < 0.07 ? -INFINITY : u < 0.1 ? 0.0 : -0.5 + 12.0 * urand();
+}
+
 static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 /* the lanes hold m[l] (NULL: idle); every read equals ref_road's */
@@ -106,10 +113,7 @@ static void check_lanes(const Vehicle *layout, const Model *const m[LANES], cons
     for (int trial = 0; trial < 3000 && !bad; trial++) {
         double t[LANES];
         for (int l = 0; l < LANES; l++) {
-            double u = urand();
-            /* before the start, on the road, past the end; now and then NaN, inf, 0 */
-            t[l] = u < 0.03 ? NAN : u < 0.05 ? INFINITY : u < 0.07 ? -INFINITY : u < 0.1 ? 0.0
-                 : -0.5 + 12.0 * urand();
+            t[l] = rand_time();
         }
         memset(&in, 0x55, sizeof in);
         memset(&one, 0x55, sizeof one);
@@ -136,6 +140,26 @@ static void check_lanes(const Vehicle *layout, const Model *const m[LANES], cons
         }
     }
     lanemodel_free(&lm);
+}
+
+/* model_road2 at two times equals ref_road at each */
+static void check_two(const Model *m, const char *what)
+{
+    int bad = 0;
+    for (int trial = 0; trial < 3000 && !bad; trial++) {
+        double ta = rand_time(), tb = urand() < 0.5 ? ta + 0.5e-3 : rand_time();
+        ModelRoad a, b, ra, rb;
+        memset(&a, 0x55, sizeof a);
+        memset(&b, 0x55, sizeof b);
+        model_road2(m, ta, tb, &a, &b);
+        ref_road(m, ta, &ra);
+        ref_road(m, tb, &rb);
+        for (int k = 0; k < m->veh->ntyre && !bad; k++) {
+            bad = !same(a.r[k], ra.r[k]) || !same(a.rd[k], ra.rd[k]) || !same(b.r[k], rb.r[k])
+                  || !same(b.rd[k], rb.rd[k]);
+            CHECK(!bad, "%s: model_road2, tyre %d at t = %g, %g", what, k, ta, tb);
+        }
+    }
 }
 
 TEST(road_reads_in_lanes_and_one_run_equal_the_reference_bit_for_bit)
@@ -172,6 +196,11 @@ TEST(road_reads_in_lanes_and_one_run_equal_the_reference_bit_for_bit)
     check_lanes(v[0], b, "footprints, one piece");
     check_lanes(v[0], c, "all in vectors");
     check_lanes(v[0], d, "no lane in vectors");
+    for (int i = 0; i < 8; i++) {
+        char what[40];
+        snprintf(what, sizeof what, "run %d", i);
+        check_two(&m[i], what);
+    }
     for (int i = 0; i < 3; i++) vehicle_unref(v[i]);
     for (int i = 0; i < 4; i++) road_free(r[i]);
 }
