@@ -1,6 +1,7 @@
 /* model.h — the right-hand side of the equations of motion of any vehicle
  * (vrsh-model(7), FORCES and EQUATIONS OF MOTION): loops over the compiled
- * links and tyres of a Vehicle (vehicle.h).  Plain C, reentrant: a Model is
+ * links and tyres of a Vehicle (vehicle.h), in model.c; the road under the
+ * tyres (model_road*) in model_road.c.  Plain C, reentrant: a Model is
  * read-only during a run and may be shared between threads. */
 #ifndef VRSH_MODEL_H
 #define VRSH_MODEL_H
@@ -29,14 +30,15 @@ void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT
  * y, dy, FT and D must not overlap. */
 typedef struct ModelRoad { double r[VEH_MAXTYRE], rd[VEH_MAXTYRE]; } ModelRoad;
 void model_road(const Model *m, double t, ModelRoad *in);
+void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
+                    double *restrict FT, double *restrict D);
+
 /* model_road's values written to r[k * stride] and rd[k * stride] for tyre k:
  * stride 1 is a ModelRoad's layout, LANES one lane of lanes.h's LaneRoad */
 void model_road_strided(const Model *m, double t, double *r, double *rd, ptrdiff_t stride);
 /* model_road at ta into a and at tb into b (an RK4 step's midpoint and
  * end), the same values, in fewer instructions than two calls */
 void model_road2(const Model *m, double ta, double tb, ModelRoad *a, ModelRoad *b);
-void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
-                    double *restrict FT, double *restrict D);
 
 /* The friction's smoothed sign, tanh to 2.3e-16 (vrsh-model(7), NUMERICS). */
 double model_tanh(double x);
