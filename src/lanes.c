@@ -6,6 +6,7 @@
  * ISO C, so no multiply-add is contracted; the AVX2 clone has no FMA.) */
 #include "lanes.h"
 #include <float.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -217,14 +218,18 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     lm->ng = layout->gw ? 4 * layout->ndof : layout->gstart[layout->ndof];
     size_t nv = (size_t)lm->ng + (size_t)layout->ndof;
     size_t units = (size_t)(layout->nlunit + layout->ntunit);
-    size_t bytes = units * sizeof(LaneUnit) + nv * sizeof(vlane) + (size_t)layout->nlunit + 1;
+    size_t bytes = units * sizeof(LaneUnit) + (nv + 2 * (size_t)layout->ntunit) * sizeof(vlane)
+                 + (size_t)(layout->nlunit + layout->ntunit) + 1;
     if (posix_memalign(&lm->mem, 64, bytes) != 0) { lm->mem = NULL; return -1; }
     memset(lm->mem, 0, bytes);
     lm->lu = lm->mem;
     lm->tu = lm->lu + layout->nlunit;
     lm->g = (vlane *)(void *)(lm->tu + layout->ntunit);
     lm->inv_mass = lm->g + lm->ng;
-    lm->fric = (unsigned char *)(lm->inv_mass + layout->ndof);
+    lm->rtoff = lm->inv_mass + layout->ndof;
+    lm->rswap = (vlane_mask *)(void *)(lm->rtoff + layout->ntunit);
+    lm->fric = (unsigned char *)(lm->rswap + layout->ntunit);
+    lm->rswapany = lm->fric + layout->nlunit;
     for (int l = 0; l < LANES; l++) lanemodel_set(lm, l, NULL);
     return 0;
 }
@@ -234,6 +239,8 @@ void lanemodel_free(LaneModel *lm)
     free(lm->mem);
     memset(lm, 0, sizeof *lm);
 }
+
+static void set_road(LaneModel *lm, int l, const Model *m);
 
 static void set_unit(LaneUnit *P, const VehUnit *U, int l)
 {
@@ -265,20 +272,136 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m)
         lm->fric[k] = 0;
         for (int j = 0; j < LANES; j++) lm->fric[k] |= lm->lu[k].fr[j] != 0.0;
     }
+    set_road(lm, l, m);
+}
+
+/* what lanes_road reads of lane l: its road's numbers, or harmless ones
+ * (a pointer to zeros, to read at index 0) when it reads no road in vectors */
+static void set_road(LaneModel *lm, int l, const Model *m)
+{
+    static const double zeros[8];
+    const Vehicle *v = m ? m->veh : lm->layout;
+    const Road *r = m ? m->road : NULL;
+    int vec = r && v->tplain;   /* vectors: no footprint */
+    lm->rone &= ~(1 << l);
+    if (r && !vec) lm->rone |= 1 << l;
+    lm->rlive[l] = vec ? -1 : 0;
+    lm->rv[l] = vec ? m->v : 0.0;
+    lm->rinv_dx[l] = vec ? r->inv_dx : 0.0;
+    lm->rdx[l] = vec ? r->dx : 0.0;
+    lm->rumax[l] = vec ? (double)(long long)(r->n - 1) : 1.0;
+    lm->rhend[0][l] = vec ? r->h[0][r->n - 1] : 0.0;
+    lm->rhend[1][l] = vec ? r->h[1][r->n - 1] : 0.0;
+    lm->rcf[l] = (long long)(intptr_t)(vec ? r->cf : zeros);
+    for (int u = 0; u < v->ntunit; u++) {
+        int k = v->tu[u].e;
+        lm->rtoff[u][l] = v->toff[k];
+        lm->rswap[u][l] = v->ttrack[k] ? -1 : 0;
+        lm->rswapany[u] = 0;
+        for (int j = 0; j < LANES; j++) lm->rswapany[u] |= lm->rswap[u][j] != 0;
+    }
 }
 
 void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in)
 {
-    const int nt = lm->layout->ntyre;
-    ModelRoad r;
-    if (lm->m[l]) model_road(lm->m[l], t, &r);
-    for (int k = 0; k < nt; k++) {
-        in->r[k][l] = lm->m[l] ? r.r[k] : 0.0;
-        in->rd[k][l] = lm->m[l] ? r.rd[k] : 0.0;
+    /* straight into the lane's column: r[k][l] is double k * LANES + l */
+    double *r = (double *)(void *)in->r + l, *rd = (double *)(void *)in->rd + l;
+    if (lm->m[l]) {
+        model_road_strided(lm->m[l], t, r, rd, LANES);
+    } else {
+        for (int k = 0; k < lm->layout->ntyre; k++) r[k * LANES] = rd[k * LANES] = 0.0;
     }
 }
 
+/* A vlane from 4 doubles anywhere (an unaligned load). */
+LANES_INLINE vlane load4(const double *p)
+{
+    vlane x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+typedef long long vsel __attribute__((vector_size(LANES * sizeof(long long))));
+
+/* the transpose of rows a0..a3: t[j] = (a0[j], a1[j], a2[j], a3[j]) */
+LANES_INLINE void transpose4(vlane a0, vlane a1, vlane a2, vlane a3, vlane t[4])
+{
+    vlane e0 = __builtin_shuffle(a0, a1, (vsel){ 0, 4, 2, 6 }), o0 = __builtin_shuffle(a0, a1, (vsel){ 1, 5, 3, 7 });
+    vlane e1 = __builtin_shuffle(a2, a3, (vsel){ 0, 4, 2, 6 }), o1 = __builtin_shuffle(a2, a3, (vsel){ 1, 5, 3, 7 });
+    t[0] = __builtin_shuffle(e0, e1, (vsel){ 0, 1, 4, 5 });
+    t[2] = __builtin_shuffle(e0, e1, (vsel){ 2, 3, 6, 7 });
+    t[1] = __builtin_shuffle(o0, o1, (vsel){ 0, 1, 4, 5 });
+    t[3] = __builtin_shuffle(o0, o1, (vsel){ 2, 3, 6, 7 });
+}
+
+/* both tracks' cubics (road_eval2's) in every lane at tt: p[l] points to
+ * lane l's piece, its two halves (y, b of both tracks; c2, c3) transposed
+ * into one vector per coefficient and track */
+LANES_INLINE void piece_v(const double *p0, const double *p1, const double *p2, const double *p3, vlane tt,
+                          vlane *h0, vlane *dh0, vlane *h1, vlane *dh1)
+{
+    vlane lo[4], hi[4];
+    transpose4(load4(p0), load4(p1), load4(p2), load4(p3), lo);
+    transpose4(load4(p0 + 4), load4(p1 + 4), load4(p2 + 4), load4(p3 + 4), hi);
+    *h0 = lo[0] + tt * (lo[2] + tt * (hi[0] + tt * hi[2]));
+    *dh0 = lo[2] + tt * (2.0 * hi[0] + tt * 3.0 * hi[2]);
+    *h1 = lo[1] + tt * (lo[3] + tt * (hi[1] + tt * hi[3]));
+    *dh1 = lo[3] + tt * (2.0 * hi[1] + tt * 3.0 * hi[3]);
+}
+
+/* model_road_strided's plain loop (road_eval2 per unit) in every lane at
+ * once, the same operations on the same values lane by lane: x = vt - toff,
+ * flat before the start, the last heights past the end, else the spline
+ * piece's cubic; then the lanes with footprints one by one.  A lane that
+ * reads no road here has speed 0 and fails x > 0, so it gets 0 and 0 * 0. */
+LANES_CLONES
 void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
 {
-    for (int l = 0; l < LANES; l++) lanes_road_lane(lm, l, t[l], in);
+    const Vehicle *v = lm->layout;
+    const vlane V = lm->rv, inv_dx = lm->rinv_dx, dx = lm->rdx, umax = lm->rumax;
+    const vmask live = lm->rlive;   /* others: speed 0, harmless numbers */
+    const vlane zero = splat(0.0);
+    vlane tl = load4(t);
+    vlane vt = V * tl;
+    for (int u = 0; u < v->ntunit; u++) {
+        const int k = v->tu[u].e;
+        vlane x = vt - lm->rtoff[u];
+        vmask pos = (x > 0.0) & live;
+        vlane uu = x * inv_dx;
+        vmask mid = pos & ~(vmask)(uu >= umax);
+        vlane us = sel(mid, uu, zero);
+        /* i = (size_t)us and (double)i without conversions (0 <= us < 2^52):
+         * adding 2^52 rounds us to an integer whose bits hold it, one too
+         * many when it rounded up; the comparison's mask is -1 there */
+        vlane kk = us + 0x1p52, ri = kk - 0x1p52;
+        vmask up = ri > us;
+        vlane fi = ri - (vlane)((vbits)up & (vbits)splat(1.0));
+        vsel i = ((vsel)kk - 0x4330000000000000LL) + up;
+        vlane tt = (us - fi) * dx;
+        /* the pieces' addresses, cf + 8 i, in one vector of integers */
+        vsel a = lm->rcf + (i << 6);
+        const double *p0 = (const double *)(intptr_t)a[0], *p1 = (const double *)(intptr_t)a[1];
+        const double *p2 = (const double *)(intptr_t)a[2], *p3 = (const double *)(intptr_t)a[3];
+        vlane h0, dh0, h1, dh1;
+        piece_v(p0, p1, p2, p3, tt, &h0, &dh0, &h1, &dh1);
+        h0 = sel(mid, h0, sel(pos, lm->rhend[0], zero));
+        h1 = sel(mid, h1, sel(pos, lm->rhend[1], zero));
+        vlane hd0 = V * sel(mid, dh0, zero), hd1 = V * sel(mid, dh1, zero);
+        if (lm->rswapany[u]) {
+            vmask sw = lm->rswap[u];
+            vlane g0 = sel(sw, h1, h0), g1 = sel(sw, h0, h1), gd0 = sel(sw, hd1, hd0), gd1 = sel(sw, hd0, hd1);
+            h0 = g0; h1 = g1; hd0 = gd0; hd1 = gd1;
+        }
+        in->r[k] = h0;
+        in->rd[k] = hd0;
+        if (v->tu[u].pair) {
+            in->r[k + 1] = h1;
+            in->rd[k + 1] = hd1;
+        }
+    }
+    /* lanes with no road (idle or flat) got 0 above, as model_road gives;
+     * the lanes with footprints are read one by one */
+    if (lm->rone)
+        for (int l = 0; l < LANES; l++)
+            if (lm->rone >> l & 1) lanes_road_lane(lm, l, t[l], in);
 }
