@@ -251,8 +251,7 @@ int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *
         else {
             double ya[VEH_MAXSTATE], dya[VEH_MAXSTATE], FTa[VEH_MAXTYRE], Da[VEH_MAXLINK];
             ModelRoad mid, end;
-            model_road(&s->m, t + 0.5 * (ts - t), &mid);
-            model_road(&s->m, t + (ts - t), &end);
+            model_road2(&s->m, t + 0.5 * (ts - t), t + (ts - t), &mid, &end);
             rk4_step_road(s, ts - t, y, k1, &mid, &end, ya);
             model_rhs(&s->m, ts, ya, dya, FTa, Da);
             s->res->nrhs++;
@@ -299,8 +298,7 @@ static int run_rk4(SimRun *s)
         /* the last stage runs at t + dt, the next step starts at (k+1) dt: the
          * same road when the two round alike (2 steps in 3 at dt = 1 ms; callgrind) */
         double t = s->t, tn = sim_rk4_next_t(s);
-        model_road(m, t + 0.5 * dt, &mid);
-        model_road(m, t + dt, end);
+        model_road2(m, t + 0.5 * dt, t + dt, &mid, end);   /* both in one pass */
         rk4_step_road(s, dt, y, k1, &mid, end, yn);
         double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
