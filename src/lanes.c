@@ -5,64 +5,13 @@
  * so the lanes reproduce the one-run path to the last bit.  (The build is
  * ISO C, so no multiply-add is contracted; the AVX2 clone has no FMA.) */
 #include "lanes.h"
-#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* the one-run code must round as the lanes do: in double, not wider */
-#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
-#error "lanes.c needs FLT_EVAL_METHOD 0 (SSE2 arithmetic), or the lanes would not reproduce the one-run results"
-#endif
-
-typedef vlane_mask vmask;
-typedef unsigned long long vbits __attribute__((vector_size(LANES * sizeof(double))));
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
-/* the AVX2 build for CPUs that have it, the baseline (SSE2) otherwise:
- * chosen once at load time (ifunc), never -march=native */
-#define LANES_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define LANES_CLONES
-#endif
-#define LANES_INLINE static inline __attribute__((always_inline))
-
-LANES_INLINE vlane sel(vmask m, vlane a, vlane b)
-{
-    return (vlane)(((vbits)m & (vbits)a) | (~(vbits)m & (vbits)b));
-}
-
-LANES_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
-
-/* model.c's exp_neg, lane by lane */
-LANES_INLINE vlane exp_neg_v(vlane y)
-{
-    const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
-    const double shift = 0x1.8p52;
-    vlane ks = y * inv_ln2 + shift;
-    vlane kf = ks - shift;
-    vlane r = (y - kf * ln2_hi) - kf * ln2_lo;
-    vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-    vlane p01 = 1.0 + r, p23 = 0.5 + r * (1.0 / 6.0), p45 = (1.0 / 24.0) + r * (1.0 / 120.0);
-    vlane p67 = (1.0 / 720.0) + r * (1.0 / 5040.0), p89 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
-    vlane pab = (1.0 / 3628800.0) + r * (1.0 / 39916800.0), pcd = (1.0 / 479001600.0) + r * (1.0 / 6227020800.0);
-    vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
-    vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
-    vlane p = p07 + r8 * p8d;
-    vlane two = (vlane)(((vbits)ks - 0x4338000000000000ULL + 1023) << 52);
-    return p * two;
-}
-
-/* model.c's tanh_fast, lane by lane */
-LANES_INLINE vlane tanh_v(vlane x)
-{
-    const vbits sign = (vbits){ 0 } + 0x8000000000000000ULL;
-    vlane a = (vlane)((vbits)x & ~sign);
-    vlane y = -2.0 * a;
-    y = sel((vmask)(y < -40.0), splat(-40.0), y);
-    vlane e = exp_neg_v(y);
-    vlane t = (1.0 - e) / (1.0 + e);
-    return (vlane)(((vbits)t & ~sign) | ((vbits)x & sign));
-}
+/* the vector types and helpers (sel, splat, exp_neg_v, tanh_v), the AVX2
+ * clones and the FLT_EVAL_METHOD check: vmath.h */
+#define LANES_CLONES VMATH_CLONES
+#define LANES_INLINE VMATH_INLINE
 
 LANES_INLINE vlane link_force_v(const LaneUnit *P, int fric, const vlane *dp, const vlane *ddp)
 {

@@ -10,10 +10,9 @@
 #ifndef VRSH_LANES_H
 #define VRSH_LANES_H
 #include "model.h"
+#include "vmath.h"
 
-enum { LANES = 4 };
-typedef double vlane __attribute__((vector_size(LANES * sizeof(double))));
-typedef long long vlane_mask __attribute__((vector_size(LANES * sizeof(double))));   /* 0 or all bits */
+enum { LANES = VW };
 
 /* a unit's numbers (VehUnit's), one per lane */
 typedef struct LaneUnit {

@@ -5,6 +5,7 @@
  * back through the same row (J^T F).  Mirror pairs are summed pairwise before
  * they reach a DOF, so mirrored roads give mirrored results to the last bit. */
 #include "model.h"
+#include "vmath.h"
 #include <math.h>
 #include <string.h>
 
@@ -60,29 +61,35 @@ static inline double tanh_fast(double x)
 
 double model_tanh(double x) { return tanh_fast(x); }
 
-#if defined(__GNUC__)
-#define HOT_INLINE static inline __attribute__((always_inline))
-#else
-#define HOT_INLINE static inline
-#endif
-
-/* the force of a link (up on its upper body) at compression d, rate dd */
-HOT_INLINE double link_force(const VehUnit *U, double d, double dd)
+/* four units' values of one term: x[i[0]] .. x[i[3]] */
+VMATH_INLINE vlane gather(const double *x, const int *i)
 {
-    double F = U->k * d + U->c * dd;
-    if (U->fr != 0.0) F += U->fr * tanh_fast(dd * U->inv_vmu);
-    if (d > U->fd) F += U->kbs * (d - U->fd);
-    return F;
+    return (vlane){ x[i[0]], x[i[1]], x[i[2]], x[i[3]] };
 }
 
-/* the total force of a tyre on the road (>= 0): static load FS and
- * compression dS, road minus wheel u, road rate minus wheel rate ud */
-static inline double tyre_force(const VehUnit *U, int s, double u, double ud)
+/* the forces of a group's links (up on their upper bodies) at
+ * compressions d, rates dd: F = k d + c dd, plus fr tanh(dd / vmu) where fr
+ * is not 0, plus kbs (d - fd) past the stop; each lane as one link alone */
+VMATH_INLINE vlane link_force(const VehGroup *G, vlane d, vlane dd)
 {
-    if (!(U->dS[s] + u > 0.0)) return 0.0;
-    /* k*delta + c*(rd - xid) with delta = dS + u; k*dS is F_S */
-    double F = U->FS[s] + U->k * u + U->c * ud;
-    return F > 0.0 ? F : 0.0;
+    vlane F = vload(G->k) * d + vload(G->c) * dd;
+    if (G->fric) {
+        vlane fr = vload(G->fr);
+        F = sel(fr != 0.0, F + fr * tanh_v(dd * vload(G->inv_vmu)), F);
+    }
+    vlane fd = vload(G->fd);
+    return sel(d > fd, F + vload(G->kbs) * (d - fd), F);
+}
+
+/* the total forces of a group's tyres s (0: e, 1: e + 1) on the road
+ * (>= 0): static load FS and compression dS, road minus wheel u, road rate
+ * minus wheel rate ud; k*delta + c*(rd - xid) with delta = dS + u, k*dS
+ * being FS, and 0 off the road */
+VMATH_INLINE vlane tyre_force(const VehGroup *G, int s, vlane u, vlane ud)
+{
+    vmask on = vload(G->dS[s]) + u > 0.0;
+    vlane F = vload(G->FS[s]) + vload(G->k) * u + vload(G->c) * ud;
+    return sel(on & (F > 0.0), F, splat(0.0));
 }
 
 /* the road under tyre k at x: height and slope (footprint: the mean and its rate) */
@@ -134,75 +141,112 @@ void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT
     model_rhs_road(m, &in, y, dy, FT, D);
 }
 
+/* The units four at a time (Vehicle's groups), a unit in each lane of a
+ * vector, the arms of the force laws selected per lane: every value is
+ * computed by the operations of the one-element formulas (vrsh-model(7),
+ * FORCES) in one order, the order lanes.c keeps too. */
+VMATH_CLONES
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D)
 {
     const Vehicle *v = m->veh;
     const int n = v->ndof;
     const double *q = y, *w = y + n;
-    double SR[2 * (VEH_MAXLINK + VEH_MAXTYRE) + 1], dl[VEH_MAXLINK];
+    /* rows of vectors, two per group (see Vehicle): S and R of every group
+     * and the zeros; Delta_a and Delta_b of the link groups; Fa and Fb of
+     * the tyre groups */
+    double SR[VEH_GU * (2 * (VEH_MAXLINK + VEH_MAXTYRE) / VEH_GU + 1)] __attribute__((aligned(32)));
+    double DL[2 * VEH_MAXLINK] __attribute__((aligned(32))), FV[2 * VEH_MAXTYRE] __attribute__((aligned(32)));
 
-    for (int k = 0; k < v->nlunit; k++) {
-        const VehUnit *U = &v->lu[k];
-        const int *i = U->zd, *ip = U->pd;
-        const double *c = U->zc, *cp = U->pc;
+    for (int g = 0; g < v->nlgrp; g++) {
+        const VehGroup *G = &v->lg[g];
+        const int (*i)[VEH_GU] = G->zd, (*ip)[VEH_GU] = G->pd;
+        vlane c0 = vload(G->zc[0]), c1 = vload(G->zc[1]), c2 = vload(G->zc[2]), c3 = vload(G->zc[3]);
+        vlane cp0 = vload(G->pc[0]), cp1 = vload(G->pc[1]);
         /* two short sums, not one chain: the lower body's terms, the upper's */
-        double z = (c[0] * q[i[0]] + c[1] * q[i[1]]) + (c[2] * q[i[2]] + c[3] * q[i[3]]);
-        double zd = (c[0] * w[i[0]] + c[1] * w[i[1]]) + (c[2] * w[i[2]] + c[3] * w[i[3]]);
-        double p = cp[0] * q[ip[0]] + cp[1] * q[ip[1]], pd = cp[0] * w[ip[0]] + cp[1] * w[ip[1]];
-        double Fa = link_force(U, z + p, zd + pd);
-        dl[U->e] = z + p;
-        if (U->pair) {
-            double Fb = link_force(U, z - p, zd - pd);
-            dl[U->e + 1] = z - p;
-            SR[2 * k] = Fa + Fb;
-            SR[2 * k + 1] = Fa - Fb;
-        } else {
-            SR[2 * k] = SR[2 * k + 1] = Fa;
+        vlane z = (c0 * gather(q, i[0]) + c1 * gather(q, i[1])) + (c2 * gather(q, i[2]) + c3 * gather(q, i[3]));
+        vlane zd = (c0 * gather(w, i[0]) + c1 * gather(w, i[1])) + (c2 * gather(w, i[2]) + c3 * gather(w, i[3]));
+        vlane p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]), pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
+        vlane da = z + p, Fa = link_force(G, da, zd + pd), S = Fa, R = Fa;
+        vstore(DL + 2 * VEH_GU * g, da);
+        if (G->pair) {
+            vlane db = z - p, Fb = link_force(G, db, zd - pd);
+            vstore(DL + 2 * VEH_GU * g + VEH_GU, db);
+            S = Fa + Fb;
+            R = Fa - Fb;
+            if (!G->allpair) {
+                vmask pm;
+                memcpy(&pm, G->pairm, sizeof pm);
+                S = sel(pm, S, Fa);
+                R = sel(pm, R, Fa);
+            }
         }
+        vstore(SR + 2 * VEH_GU * g, S);
+        vstore(SR + 2 * VEH_GU * g + VEH_GU, R);
     }
-    double *ST = SR + 2 * v->nlunit;
-    for (int k = 0; k < v->ntunit; k++) {
-        const VehUnit *U = &v->tu[k];
-        int t = U->e;
-        const int *i = U->zd;
-        const double *c = U->zc;
-        double z = c[0] * q[i[0]] + c[1] * q[i[1]], zd = c[0] * w[i[0]] + c[1] * w[i[1]];
-        double p = U->pc[0] * q[U->pd[0]], pd = U->pc[0] * w[U->pd[0]];
-        double Fa = tyre_force(U, 0, in->r[t] - (z + p), in->rd[t] - (zd + pd));
-        if (FT) FT[t] = Fa;
-        double Ta = Fa - U->FS[0];     /* the dynamic part, felt by the body */
-        if (U->pair) {
-            double Fb = tyre_force(U, 1, in->r[t + 1] - (z - p), in->rd[t + 1] - (zd - pd));
-            if (FT) FT[t + 1] = Fb;
-            double Tb = Fb - U->FS[1];
-            ST[2 * k] = Ta + Tb;
-            ST[2 * k + 1] = Ta - Tb;
-        } else {
-            ST[2 * k] = ST[2 * k + 1] = Ta;
+    double *ST = SR + 2 * VEH_GU * v->nlgrp;
+    for (int g = 0; g < v->ntgrp; g++) {
+        const VehGroup *G = &v->tg[g];
+        const int *e = G->e;
+        vlane c0 = vload(G->zc[0]), c1 = vload(G->zc[1]), cp = vload(G->pc[0]);
+        vlane z = c0 * gather(q, G->zd[0]) + c1 * gather(q, G->zd[1]);
+        vlane zd = c0 * gather(w, G->zd[0]) + c1 * gather(w, G->zd[1]);
+        vlane p = cp * gather(q, G->pd[0]), pd = cp * gather(w, G->pd[0]);
+        vlane Fa = tyre_force(G, 0, gather(in->r, e) - (z + p), gather(in->rd, e) - (zd + pd));
+        vlane Ta = Fa - vload(G->FS[0]), S = Ta, R = Ta;   /* the dynamic part, felt by the body */
+        vstore(FV + 2 * VEH_GU * g, Fa);
+        if (G->pair) {
+            vlane Fb = tyre_force(G, 1, gather(in->r + 1, e) - (z - p), gather(in->rd + 1, e) - (zd - pd));
+            vlane Tb = Fb - vload(G->FS[1]);
+            vstore(FV + 2 * VEH_GU * g + VEH_GU, Fb);
+            S = Ta + Tb;
+            R = Ta - Tb;
+            if (!G->allpair) {
+                vmask pm;
+                memcpy(&pm, G->pairm, sizeof pm);
+                S = sel(pm, S, Ta);
+                R = sel(pm, R, Ta);
+            }
         }
+        vstore(ST + 2 * VEH_GU * g, S);
+        vstore(ST + 2 * VEH_GU * g + VEH_GU, R);
     }
+    if (FT)
+        for (int t = 0; t < v->ntyre; t++) FT[t] = FV[v->vft[t]];
     if (D)
-        for (int k = 0; k < v->nsusp; k++) D[k] = dl[v->susp_link[k]];
-    for (int i = 0; i < n; i++) dy[i] = w[i];
+        for (int k = 0; k < v->nsusp; k++) D[k] = DL[v->vdl[k]];
     /* padding terms: coefficient 0 on the slot that holds 0, adding exactly 0 */
-    SR[v->zslot] = 0.0;
+    vstore(SR + v->vzslot, splat(0.0));
+    if (v->ndgrp) {
+        /* four DOFs at a time */
+        for (int g = 0; g < v->ndgrp; g++) {
+            const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
+            const double (*c)[VEH_GU] = v->vdcoef[g];
+            vstore(dy + d0, vload(w + d0));
+            vlane a = vload(c[0]) * gather(SR, s[0]) + vload(c[1]) * gather(SR, s[1]);
+            if (v->gw == 3) a = a + vload(c[2]) * gather(SR, s[2]);
+            else a = a + (vload(c[2]) * gather(SR, s[2]) + vload(c[3]) * gather(SR, s[3]));
+            vstore(dy + n + d0, a);
+        }
+        return;
+    }
+    for (int i = 0; i < n; i++) dy[i] = w[i];
     if (v->gw == 3) {
         for (int i = 0; i < n; i++) {
-            const int *s = v->gpslot[i];
+            const int *s = v->vpslot[i];
             const double *c = v->gpcoef[i];
             dy[n + i] = c[0] * SR[s[0]] + c[1] * SR[s[1]] + c[2] * SR[s[2]];
         }
     } else if (v->gw == 4) {
         for (int i = 0; i < n; i++) {
-            const int *s = v->gpslot[i];
+            const int *s = v->vpslot[i];
             const double *c = v->gpcoef[i];
             dy[n + i] = (c[0] * SR[s[0]] + c[1] * SR[s[1]]) + (c[2] * SR[s[2]] + c[3] * SR[s[3]]);
         }
     } else {
         for (int i = 0; i < n; i++) {
             double a = 0.0;
-            for (int j = v->gstart[i]; j < v->gstart[i + 1]; j++) a += v->gcoef[j] * SR[v->gslot[j]];
+            for (int j = v->gstart[i]; j < v->gstart[i + 1]; j++) a += v->gcoef[j] * SR[v->vslot[j]];
             dy[n + i] = a * v->inv_mass[i];
         }
     }

@@ -308,6 +308,80 @@ static void build_gather(Vehicle *v)
     }
 }
 
+static void fill_group(VehGroup *G, const VehUnit *U, int n)
+{
+    memset(G, 0, sizeof *G);
+    G->allpair = 1;
+    for (int j = 0; j < VEH_GU; j++) {
+        G->fd[j] = INFINITY;
+        if (j >= n) continue;
+        const VehUnit *u = &U[j];
+        for (int t = 0; t < 4; t++) { G->zd[t][j] = u->zd[t]; G->zc[t][j] = u->zc[t]; }
+        for (int t = 0; t < 2; t++) {
+            G->pd[t][j] = u->pd[t]; G->pc[t][j] = u->pc[t];
+            G->FS[t][j] = u->FS[t]; G->dS[t][j] = u->dS[t];
+        }
+        G->k[j] = u->k; G->c[j] = u->c; G->fr[j] = u->fr; G->inv_vmu[j] = u->inv_vmu;
+        G->kbs[j] = u->kbs; G->fd[j] = u->fd;
+        G->e[j] = u->e;
+        G->pairm[j] = u->pair ? -1 : 0;
+        G->fric |= u->fr != 0.0;
+        G->pair |= u->pair;
+        G->allpair &= u->pair;
+    }
+}
+
+/* unit u's (link units, then tyre units) lane in model.c's row of vectors:
+ * vector 2g (S, or Fa, Delta_a) or 2g + 1 (R, Fb, Delta_b) of its group g */
+static int group_lane(const Vehicle *v, int u, int second)
+{
+    int g = u < v->nlunit ? u / VEH_GU : v->nlgrp + (u - v->nlunit) / VEH_GU;
+    int j = u < v->nlunit ? u % VEH_GU : (u - v->nlunit) % VEH_GU;
+    return (2 * g + second) * VEH_GU + j;
+}
+
+static int group_slot(const Vehicle *v, int slot)
+{
+    return slot == v->zslot ? v->vzslot : group_lane(v, slot / 2, slot % 2);
+}
+
+/* the groups and plans of model.c (see Vehicle) */
+static void build_groups(Vehicle *v)
+{
+    v->nlgrp = (v->nlunit + VEH_GU - 1) / VEH_GU;
+    v->ntgrp = (v->ntunit + VEH_GU - 1) / VEH_GU;
+    for (int g = 0; g < v->nlgrp; g++) fill_group(&v->lg[g], v->lu + VEH_GU * g, v->nlunit - VEH_GU * g);
+    for (int g = 0; g < v->ntgrp; g++) fill_group(&v->tg[g], v->tu + VEH_GU * g, v->ntunit - VEH_GU * g);
+    v->vzslot = 2 * (v->nlgrp + v->ntgrp) * VEH_GU;
+    for (int j = 0; j < v->gstart[v->ndof]; j++) v->vslot[j] = group_slot(v, v->gslot[j]);
+    v->ndgrp = 0;
+    if (v->gw) {
+        for (int i = 0; i < v->ndof; i++)
+            for (int j = 0; j < 4; j++) v->vpslot[i][j] = group_slot(v, v->gpslot[i][j]);
+        if (v->ndof >= VEH_GU) v->ndgrp = (v->ndof + VEH_GU - 1) / VEH_GU;
+    }
+    for (int g = 0; g < v->ndgrp; g++) {
+        v->vd[g] = VEH_GU * g < v->ndof - VEH_GU ? VEH_GU * g : v->ndof - VEH_GU;
+        for (int j = 0; j < 4; j++)
+            for (int l = 0; l < VEH_GU; l++) {
+                v->vdslot[g][j][l] = v->vpslot[v->vd[g] + l][j];
+                v->vdcoef[g][j][l] = v->gpcoef[v->vd[g] + l][j];
+            }
+    }
+    /* the tyre groups' own row: Fa, Fb of tyre group g at vectors 2g, 2g + 1 */
+    const int tl = 2 * VEH_GU * v->nlgrp;
+    for (int u = 0; u < v->ntunit; u++) {
+        v->vft[v->tu[u].e] = group_lane(v, v->nlunit + u, 0) - tl;
+        if (v->tu[u].pair) v->vft[v->tu[u].e + 1] = group_lane(v, v->nlunit + u, 1) - tl;
+    }
+    int dl[VEH_MAXLINK];
+    for (int u = 0; u < v->nlunit; u++) {
+        dl[v->lu[u].e] = group_lane(v, u, 0);
+        if (v->lu[u].pair) dl[v->lu[u].e + 1] = group_lane(v, u, 1);
+    }
+    for (int k = 0; k < v->nsusp; k++) v->vdl[k] = dl[v->susp_link[k]];
+}
+
 Vehicle *vehicle_new(const VehDesc *src, char *err, size_t errlen)
 {
     if (src->nbody > VEH_MAXBODY || src->nlink > VEH_MAXLINK || src->ntyre > VEH_MAXTYRE || src->nbody < 0
@@ -408,6 +482,7 @@ Vehicle *vehicle_new(const VehDesc *src, char *err, size_t errlen)
     for (int t = 0; t < d->ntyre; t++) v->axle_FS[v->taxle[t]] += v->tFS[t];
     find_pairs(v);
     build_gather(v);
+    build_groups(v);
     return v;
 }
 

@@ -72,6 +72,23 @@ typedef struct VehUnit {
     double FS[2], dS[2];                /* tyres: static load and compression of e, e + 1 */
 } VehUnit;
 
+/* four units in one group, for model.c's right-hand side, which computes
+ * a group's four units in the four lanes of a vector: VehUnit's numbers
+ * as structure of arrays ([term][unit]).  The units past the last of a
+ * kind pad the last group with index 0, coefficients and rates 0, no stop
+ * (fd INFINITY), so they compute values that reach nothing. */
+enum { VEH_GU = 4 };
+typedef struct VehGroup {
+    double zc[4][VEH_GU], pc[2][VEH_GU];
+    double k[VEH_GU], c[VEH_GU];
+    double fr[VEH_GU], inv_vmu[VEH_GU], kbs[VEH_GU], fd[VEH_GU];   /* links */
+    double FS[2][VEH_GU], dS[2][VEH_GU];                           /* tyres */
+    long long pairm[VEH_GU];            /* all bits set for a pair, 0 for a single (or padding) */
+    int zd[4][VEH_GU], pd[2][VEH_GU];
+    int e[VEH_GU];                      /* first element (tyres: where the road is read) */
+    int fric, pair, allpair;            /* some unit has friction; some is a pair; all are */
+} VehGroup;
+
 typedef struct Vehicle {
     int refs;
     VehDesc desc;                       /* as given, names resolved: tracks, axles, link names */
@@ -119,6 +136,24 @@ typedef struct Vehicle {
     int gw, zslot;
     int gpslot[VEH_MAXDOF][4];
     double gpcoef[VEH_MAXDOF][4];
+
+    /* the same units in groups of VEH_GU for model.c (lanes.c keeps to lu
+     * and tu).  Its SR is a row of vectors, a group's sums S then its
+     * differences R (link groups first), then a vector of zeros: the gather's
+     * slots renumbered for it (vslot for gslot, vzslot for zslot, vpslot for
+     * gpslot), and the padded gather as groups of four DOFs, dof vd[g] ..
+     * vd[g] + 3 (the last group ends at ndof and may overlap the one before;
+     * none when gw is 0 or ndof < 4), [term][dof] */
+    int nlgrp, ntgrp;
+    VehGroup lg[VEH_MAXLINK / VEH_GU], tg[VEH_MAXTYRE / VEH_GU];
+    int vslot[6 * VEH_MAXLINK + 3 * VEH_MAXTYRE], vzslot, vpslot[VEH_MAXDOF][4];
+    int ndgrp, vd[VEH_MAXDOF / VEH_GU];
+    int vdslot[VEH_MAXDOF / VEH_GU][4][VEH_GU];
+    double vdcoef[VEH_MAXDOF / VEH_GU][4][VEH_GU];
+    /* where model.c finds tyre t's force (FT) and suspension link k's
+     * compression (D): in its row of vectors Fa, Fb per tyre group, and
+     * Delta_a, Delta_b per link group */
+    int vft[VEH_MAXTYRE], vdl[VEH_MAXLINK];
 
     int naxle;
     double axle_FS[VEH_MAXTYRE];        /* static axle loads, N */

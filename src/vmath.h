@@ -1,0 +1,86 @@
+/* vmath.h — four doubles in one vector (GCC vector extensions) and the
+ * vector forms of model.c's exp_neg and tanh_fast, for the two right-hand
+ * sides that compute four things at once: the lanes (lanes.c, four runs)
+ * and the one-run code (model.c, four units of one run).  A vector lane
+ * performs the scalar code's operations in the same order, and a branch
+ * becomes both arms and a per-lane select (sel), so each lane rounds as
+ * the scalar code does, to the last bit.  Plain C, no Lua. */
+#ifndef VRSH_VMATH_H
+#define VRSH_VMATH_H
+#include <float.h>
+#include <string.h>
+
+/* the scalar code must round as the vectors do: in double, not wider */
+#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+#error "vmath.h needs FLT_EVAL_METHOD 0 (SSE2 arithmetic), or a vector lane would not reproduce the scalar results"
+#endif
+
+enum { VW = 4 };   /* doubles per vector */
+typedef double vlane __attribute__((vector_size(VW * sizeof(double))));
+typedef long long vlane_mask __attribute__((vector_size(VW * sizeof(double))));   /* 0 or all bits */
+typedef vlane_mask vmask;
+typedef unsigned long long vbits __attribute__((vector_size(VW * sizeof(double))));
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+/* the AVX2 build for CPUs that have it, the baseline (SSE2) otherwise:
+ * chosen once at load time (ifunc), never -march=native */
+#define VMATH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VMATH_CLONES
+#endif
+#define VMATH_INLINE static inline __attribute__((always_inline))
+
+/* GCC notes that passing a vector by value changed its ABI in GCC 4.6;
+ * these helpers are always inlined, so no call crosses that ABI */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+VMATH_INLINE vlane sel(vmask m, vlane a, vlane b)
+{
+    return (vlane)(((vbits)m & (vbits)a) | (~(vbits)m & (vbits)b));
+}
+
+VMATH_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
+
+/* four doubles from memory that need not be aligned, and back */
+VMATH_INLINE vlane vload(const double *p)
+{
+    vlane x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
+
+/* model.c's exp_neg, lane by lane */
+VMATH_INLINE vlane exp_neg_v(vlane y)
+{
+    const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
+    const double shift = 0x1.8p52;
+    vlane ks = y * inv_ln2 + shift;
+    vlane kf = ks - shift;
+    vlane r = (y - kf * ln2_hi) - kf * ln2_lo;
+    vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+    vlane p01 = 1.0 + r, p23 = 0.5 + r * (1.0 / 6.0), p45 = (1.0 / 24.0) + r * (1.0 / 120.0);
+    vlane p67 = (1.0 / 720.0) + r * (1.0 / 5040.0), p89 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
+    vlane pab = (1.0 / 3628800.0) + r * (1.0 / 39916800.0), pcd = (1.0 / 479001600.0) + r * (1.0 / 6227020800.0);
+    vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
+    vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
+    vlane p = p07 + r8 * p8d;
+    vlane two = (vlane)(((vbits)ks - 0x4338000000000000ULL + 1023) << 52);
+    return p * two;
+}
+
+/* model.c's tanh_fast, lane by lane */
+VMATH_INLINE vlane tanh_v(vlane x)
+{
+    const vbits sign = (vbits){ 0 } + 0x8000000000000000ULL;
+    vlane a = (vlane)((vbits)x & ~sign);
+    vlane y = -2.0 * a;
+    y = sel((vmask)(y < -40.0), splat(-40.0), y);
+    vlane e = exp_neg_v(y);
+    vlane t = (1.0 - e) / (1.0 + e);
+    return (vlane)(((vbits)t & ~sign) | ((vbits)x & sign));
+}
+
+#pragma GCC diagnostic pop
+#endif
