@@ -192,11 +192,27 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         vlane z = c0 * gather(q, G->zd[0]) + c1 * gather(q, G->zd[1]);
         vlane zd = c0 * gather(w, G->zd[0]) + c1 * gather(w, G->zd[1]);
         vlane p = cp * gather(q, G->pd[0]), pd = cp * gather(w, G->pd[0]);
-        vlane Fa = tyre_force(G, 0, gather(in->r, e) - (z + p), gather(in->rd, e) - (zd + pd));
+        vlane ra, rb, rda, rdb;
+        if (G->run) {
+            /* the elements e, e + 1 of four pairs in a row: a's even, b's odd */
+            vlane r0 = vload(in->r + e[0]), r1 = vload(in->r + e[0] + VEH_GU);
+            vlane d0 = vload(in->rd + e[0]), d1 = vload(in->rd + e[0] + VEH_GU);
+            const vmask even = { 0, 2, 4, 6 }, odd = { 1, 3, 5, 7 };
+            ra = __builtin_shuffle(r0, r1, even);
+            rb = __builtin_shuffle(r0, r1, odd);
+            rda = __builtin_shuffle(d0, d1, even);
+            rdb = __builtin_shuffle(d0, d1, odd);
+        } else {
+            ra = gather(in->r, e);
+            rb = gather(in->r + 1, e);
+            rda = gather(in->rd, e);
+            rdb = gather(in->rd + 1, e);
+        }
+        vlane Fa = tyre_force(G, 0, ra - (z + p), rda - (zd + pd));
         vlane Ta = Fa - vload(G->FS[0]), S = Ta, R = Ta;   /* the dynamic part, felt by the body */
         vstore(FV + 2 * VEH_GU * g, Fa);
         if (G->pair) {
-            vlane Fb = tyre_force(G, 1, gather(in->r + 1, e) - (z - p), gather(in->rd + 1, e) - (zd - pd));
+            vlane Fb = tyre_force(G, 1, rb - (z - p), rdb - (zd - pd));
             vlane Tb = Fb - vload(G->FS[1]);
             vstore(FV + 2 * VEH_GU * g + VEH_GU, Fb);
             S = Ta + Tb;

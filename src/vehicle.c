@@ -329,6 +329,10 @@ static void fill_group(VehGroup *G, const VehUnit *U, int n)
         G->pair |= u->pair;
         G->allpair &= u->pair;
     }
+    /* the road of a run of pairs is read as two vectors from e[0], within
+     * ModelRoad's VEH_MAXTYRE (past the last tyre, into padding lanes) */
+    G->run = n > 0 && G->allpair && G->e[0] + 2 * VEH_GU <= VEH_MAXTYRE;
+    for (int j = 1; j < n && j < VEH_GU; j++) G->run &= G->e[j] == G->e[0] + 2 * j;
 }
 
 /* unit u's (link units, then tyre units) lane in model.c's row of vectors:

@@ -87,6 +87,7 @@ typedef struct VehGroup {
     int zd[4][VEH_GU], pd[2][VEH_GU];
     int e[VEH_GU];                      /* first element (tyres: where the road is read) */
     int fric, pair, allpair;            /* some unit has friction; some is a pair; all are */
+    int run;                            /* tyres: all pairs, elements e[0] .. e[0] + 2n - 1 in a row */
 } VehGroup;
 
 typedef struct Vehicle {

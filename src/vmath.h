@@ -51,18 +51,37 @@ VMATH_INLINE vlane vload(const double *p)
 }
 VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
 
+#define VMATH_4(x) { x, x, x, x }
+
+/* model.c's exp_neg and tanh_fast's constants, as whole vectors in memory:
+ * read through a pointer the compiler cannot see through, they stay
+ * operands in memory instead of being broadcast into registers one by one */
+VMATH_INLINE const vlane *tanh_consts(void)
+{
+    static const vlane C[] = {
+        VMATH_4(1.4426950408889634), VMATH_4(0x1.8p52), VMATH_4(0x1.62e42fee00000p-1), VMATH_4(0x1.a39ef35793c76p-33),
+        VMATH_4(1.0), VMATH_4(0.5), VMATH_4(1.0 / 6.0), VMATH_4(1.0 / 24.0), VMATH_4(1.0 / 120.0),
+        VMATH_4(1.0 / 720.0), VMATH_4(1.0 / 5040.0), VMATH_4(1.0 / 40320.0), VMATH_4(1.0 / 362880.0),
+        VMATH_4(1.0 / 3628800.0), VMATH_4(1.0 / 39916800.0), VMATH_4(1.0 / 479001600.0), VMATH_4(1.0 / 6227020800.0),
+        VMATH_4(-2.0), VMATH_4(-40.0)
+    };
+    const vlane *c = C;
+    __asm__("" : "+r"(c));
+    return c;
+}
+
 /* model.c's exp_neg, lane by lane */
 VMATH_INLINE vlane exp_neg_v(vlane y)
 {
-    const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
-    const double shift = 0x1.8p52;
+    const vlane *C = tanh_consts();
+    const vlane inv_ln2 = C[0], shift = C[1], ln2_hi = C[2], ln2_lo = C[3];
     vlane ks = y * inv_ln2 + shift;
     vlane kf = ks - shift;
     vlane r = (y - kf * ln2_hi) - kf * ln2_lo;
     vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-    vlane p01 = 1.0 + r, p23 = 0.5 + r * (1.0 / 6.0), p45 = (1.0 / 24.0) + r * (1.0 / 120.0);
-    vlane p67 = (1.0 / 720.0) + r * (1.0 / 5040.0), p89 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
-    vlane pab = (1.0 / 3628800.0) + r * (1.0 / 39916800.0), pcd = (1.0 / 479001600.0) + r * (1.0 / 6227020800.0);
+    vlane p01 = C[4] + r, p23 = C[5] + r * C[6], p45 = C[7] + r * C[8];
+    vlane p67 = C[9] + r * C[10], p89 = C[11] + r * C[12];
+    vlane pab = C[13] + r * C[14], pcd = C[15] + r * C[16];
     vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
     vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
     vlane p = p07 + r8 * p8d;
@@ -73,12 +92,13 @@ VMATH_INLINE vlane exp_neg_v(vlane y)
 /* model.c's tanh_fast, lane by lane */
 VMATH_INLINE vlane tanh_v(vlane x)
 {
+    const vlane *C = tanh_consts();
     const vbits sign = (vbits){ 0 } + 0x8000000000000000ULL;
     vlane a = (vlane)((vbits)x & ~sign);
-    vlane y = -2.0 * a;
-    y = sel((vmask)(y < -40.0), splat(-40.0), y);
+    vlane y = C[17] * a;
+    y = sel((vmask)(y < C[18]), C[18], y);
     vlane e = exp_neg_v(y);
-    vlane t = (1.0 - e) / (1.0 + e);
+    vlane t = (C[4] - e) / (C[4] + e);
     return (vlane)(((vbits)t & ~sign) | ((vbits)x & sign));
 }
 
