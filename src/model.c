@@ -67,6 +67,19 @@ VMATH_INLINE vlane gather(const double *x, const int *i)
     return (vlane){ x[i[0]], x[i[1]], x[i[2]], x[i[3]] };
 }
 
+/* two units' values of one term, each in two lanes: x[i[0]] twice, x[i[1]] twice */
+VMATH_INLINE vlane gather2(const double *x, const int *i)
+{
+    return (vlane){ x[i[0]], x[i[0]], x[i[1]], x[i[1]] };
+}
+
+/* x + y in the even lanes, x - y in the odd (a pair's Z + P and Z - P, S and R) */
+VMATH_INLINE vlane plus_minus(vlane x, vlane y)
+{
+    const vmask odd = { 0, 5, 2, 7 };
+    return __builtin_shuffle(x + y, x - y, odd);
+}
+
 /* the forces of a group's links (up on their upper bodies) at
  * compressions d, rates dd: F = k d + c dd, plus fr tanh(dd / vmu) where fr
  * is not 0, plus kbs (d - fd) past the stop; each lane as one link alone */
@@ -192,27 +205,12 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         vlane z = c0 * gather(q, G->zd[0]) + c1 * gather(q, G->zd[1]);
         vlane zd = c0 * gather(w, G->zd[0]) + c1 * gather(w, G->zd[1]);
         vlane p = cp * gather(q, G->pd[0]), pd = cp * gather(w, G->pd[0]);
-        vlane ra, rb, rda, rdb;
-        if (G->run) {
-            /* the elements e, e + 1 of four pairs in a row: a's even, b's odd */
-            vlane r0 = vload(in->r + e[0]), r1 = vload(in->r + e[0] + VEH_GU);
-            vlane d0 = vload(in->rd + e[0]), d1 = vload(in->rd + e[0] + VEH_GU);
-            const vmask even = { 0, 2, 4, 6 }, odd = { 1, 3, 5, 7 };
-            ra = __builtin_shuffle(r0, r1, even);
-            rb = __builtin_shuffle(r0, r1, odd);
-            rda = __builtin_shuffle(d0, d1, even);
-            rdb = __builtin_shuffle(d0, d1, odd);
-        } else {
-            ra = gather(in->r, e);
-            rb = gather(in->r + 1, e);
-            rda = gather(in->rd, e);
-            rdb = gather(in->rd + 1, e);
-        }
+        vlane ra = gather(in->r, e), rda = gather(in->rd, e);
         vlane Fa = tyre_force(G, 0, ra - (z + p), rda - (zd + pd));
         vlane Ta = Fa - vload(G->FS[0]), S = Ta, R = Ta;   /* the dynamic part, felt by the body */
         vstore(FV + 2 * VEH_GU * g, Fa);
         if (G->pair) {
-            vlane Fb = tyre_force(G, 1, rb - (z - p), rdb - (zd - pd));
+            vlane Fb = tyre_force(G, 1, gather(in->r + 1, e) - (z - p), gather(in->rd + 1, e) - (zd - pd));
             vlane Tb = Fb - vload(G->FS[1]);
             vstore(FV + 2 * VEH_GU * g + VEH_GU, Fb);
             S = Ta + Tb;
@@ -226,6 +224,22 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         }
         vstore(ST + 2 * VEH_GU * g, S);
         vstore(ST + 2 * VEH_GU * g + VEH_GU, R);
+    }
+    for (int h = 0; h < v->ntpair; h++) {
+        /* two pairs, an element in each lane: e, e + 1, e + 2, e + 3 */
+        const VehTPair *P = &v->tp[h];
+        vlane c0 = vload(P->zc[0]), c1 = vload(P->zc[1]), cp = vload(P->pc);
+        vlane z = c0 * gather2(q, P->zd[0]) + c1 * gather2(q, P->zd[1]);
+        vlane zd = c0 * gather2(w, P->zd[0]) + c1 * gather2(w, P->zd[1]);
+        vlane p = cp * gather2(q, P->pd), pd = cp * gather2(w, P->pd);
+        vlane u = vload(in->r + VEH_GU * h) - plus_minus(z, p), ud = vload(in->rd + VEH_GU * h) - plus_minus(zd, pd);
+        vmask on = vload(P->dS) + u > 0.0;
+        vlane F = vload(P->FS) + vload(P->k) * u + vload(P->c) * ud;
+        F = sel(on & (F > 0.0), F, splat(0.0));
+        vstore(FV + VEH_GU * h, F);
+        vlane T = F - vload(P->FS);
+        const vmask first = { 0, 0, 2, 2 }, second = { 1, 1, 3, 3 };
+        vstore(ST + VEH_GU * h, plus_minus(__builtin_shuffle(T, first), __builtin_shuffle(T, second)));
     }
     if (FT)
         for (int t = 0; t < v->ntyre; t++) FT[t] = FV[v->vft[t]];

@@ -329,16 +329,14 @@ static void fill_group(VehGroup *G, const VehUnit *U, int n)
         G->pair |= u->pair;
         G->allpair &= u->pair;
     }
-    /* the road of a run of pairs is read as two vectors from e[0], within
-     * ModelRoad's VEH_MAXTYRE (past the last tyre, into padding lanes) */
-    G->run = n > 0 && G->allpair && G->e[0] + 2 * VEH_GU <= VEH_MAXTYRE;
-    for (int j = 1; j < n && j < VEH_GU; j++) G->run &= G->e[j] == G->e[0] + 2 * j;
 }
 
 /* unit u's (link units, then tyre units) lane in model.c's row of vectors:
- * vector 2g (S, or Fa, Delta_a) or 2g + 1 (R, Fb, Delta_b) of its group g */
+ * vector 2g (S, or Fa, Delta_a) or 2g + 1 (R, Fb, Delta_b) of its group g;
+ * the pairs of pairs put S, R of tyre unit u at 2u, 2u + 1 after the links */
 static int group_lane(const Vehicle *v, int u, int second)
 {
+    if (u >= v->nlunit && v->ntpair) return 2 * VEH_GU * v->nlgrp + 2 * (u - v->nlunit) + second;
     int g = u < v->nlunit ? u / VEH_GU : v->nlgrp + (u - v->nlunit) / VEH_GU;
     int j = u < v->nlunit ? u % VEH_GU : (u - v->nlunit) % VEH_GU;
     return (2 * g + second) * VEH_GU + j;
@@ -349,14 +347,40 @@ static int group_slot(const Vehicle *v, int slot)
     return slot == v->zslot ? v->vzslot : group_lane(v, slot / 2, slot % 2);
 }
 
+/* the tyres as pairs of pairs, when every unit is a pair in element order
+ * (and the road read four elements at a time stays within ModelRoad) */
+static void build_tpairs(Vehicle *v)
+{
+    v->ntpair = 0;
+    for (int u = 0; u < v->ntunit; u++)
+        if (!v->tu[u].pair || v->tu[u].e != 2 * u) return;
+    int np = (v->ntunit + 1) / 2;
+    if (v->ntunit == 0 || 2 * v->ntunit != v->ntyre || VEH_GU * np > VEH_MAXTYRE) return;
+    v->ntpair = np;
+    for (int h = 0; h < np; h++) {
+        VehTPair *P = &v->tp[h];
+        memset(P, 0, sizeof *P);
+        for (int j = 0; j < 2 && 2 * h + j < v->ntunit; j++) {
+            const VehUnit *U = &v->tu[2 * h + j];
+            P->zd[0][j] = U->zd[0]; P->zd[1][j] = U->zd[1]; P->pd[j] = U->pd[0];
+            for (int s = 0; s < 2; s++) {
+                int l = 2 * j + s;
+                P->zc[0][l] = U->zc[0]; P->zc[1][l] = U->zc[1]; P->pc[l] = U->pc[0];
+                P->k[l] = U->k; P->c[l] = U->c; P->FS[l] = U->FS[s]; P->dS[l] = U->dS[s];
+            }
+        }
+    }
+}
+
 /* the groups and plans of model.c (see Vehicle) */
 static void build_groups(Vehicle *v)
 {
     v->nlgrp = (v->nlunit + VEH_GU - 1) / VEH_GU;
-    v->ntgrp = (v->ntunit + VEH_GU - 1) / VEH_GU;
+    build_tpairs(v);
+    v->ntgrp = v->ntpair ? 0 : (v->ntunit + VEH_GU - 1) / VEH_GU;
     for (int g = 0; g < v->nlgrp; g++) fill_group(&v->lg[g], v->lu + VEH_GU * g, v->nlunit - VEH_GU * g);
     for (int g = 0; g < v->ntgrp; g++) fill_group(&v->tg[g], v->tu + VEH_GU * g, v->ntunit - VEH_GU * g);
-    v->vzslot = 2 * (v->nlgrp + v->ntgrp) * VEH_GU;
+    v->vzslot = 2 * (v->nlgrp + v->ntgrp) * VEH_GU + VEH_GU * v->ntpair;
     for (int j = 0; j < v->gstart[v->ndof]; j++) v->vslot[j] = group_slot(v, v->gslot[j]);
     v->ndgrp = 0;
     if (v->gw) {
@@ -372,11 +396,13 @@ static void build_groups(Vehicle *v)
                 v->vdcoef[g][j][l] = v->gpcoef[v->vd[g] + l][j];
             }
     }
-    /* the tyre groups' own row: Fa, Fb of tyre group g at vectors 2g, 2g + 1 */
+    /* the tyre groups' own row: Fa, Fb of tyre group g at vectors 2g, 2g + 1
+     * (the pairs of pairs: element order) */
     const int tl = 2 * VEH_GU * v->nlgrp;
     for (int u = 0; u < v->ntunit; u++) {
-        v->vft[v->tu[u].e] = group_lane(v, v->nlunit + u, 0) - tl;
-        if (v->tu[u].pair) v->vft[v->tu[u].e + 1] = group_lane(v, v->nlunit + u, 1) - tl;
+        const VehUnit *U = &v->tu[u];
+        v->vft[U->e] = v->ntpair ? U->e : group_lane(v, v->nlunit + u, 0) - tl;
+        if (U->pair) v->vft[U->e + 1] = v->ntpair ? U->e + 1 : group_lane(v, v->nlunit + u, 1) - tl;
     }
     int dl[VEH_MAXLINK];
     for (int u = 0; u < v->nlunit; u++) {

@@ -87,8 +87,16 @@ typedef struct VehGroup {
     int zd[4][VEH_GU], pd[2][VEH_GU];
     int e[VEH_GU];                      /* first element (tyres: where the road is read) */
     int fric, pair, allpair;            /* some unit has friction; some is a pair; all are */
-    int run;                            /* tyres: all pairs, elements e[0] .. e[0] + 2n - 1 in a row */
 } VehGroup;
+
+/* two tyre pairs in one vector, for model.c when every tyre unit is a pair
+ * and unit u holds elements 2u and 2u + 1: one element in each lane (2u,
+ * 2u + 1, 2u + 2, 2u + 3), its unit's numbers; padding as in VehGroup */
+typedef struct VehTPair {
+    double zc[2][VEH_GU], pc[VEH_GU];
+    double k[VEH_GU], c[VEH_GU], FS[VEH_GU], dS[VEH_GU];
+    int zd[2][2], pd[2];                /* the two units' terms */
+} VehTPair;
 
 typedef struct Vehicle {
     int refs;
@@ -147,13 +155,18 @@ typedef struct Vehicle {
      * none when gw is 0 or ndof < 4), [term][dof] */
     int nlgrp, ntgrp;
     VehGroup lg[VEH_MAXLINK / VEH_GU], tg[VEH_MAXTYRE / VEH_GU];
+    /* the tyres in pairs of pairs instead of tyre groups (ntgrp 0), when
+     * they allow: ntpair vectors, their S, R in unit order (2u, 2u + 1) */
+    int ntpair;
+    VehTPair tp[VEH_MAXTYRE / VEH_GU];
     int vslot[6 * VEH_MAXLINK + 3 * VEH_MAXTYRE], vzslot, vpslot[VEH_MAXDOF][4];
     int ndgrp, vd[VEH_MAXDOF / VEH_GU];
     int vdslot[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     double vdcoef[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     /* where model.c finds tyre t's force (FT) and suspension link k's
-     * compression (D): in its row of vectors Fa, Fb per tyre group, and
-     * Delta_a, Delta_b per link group */
+     * compression (D): in its row of vectors Fa, Fb per tyre group (or the
+     * forces in element order, from the pairs of pairs), and Delta_a,
+     * Delta_b per link group */
     int vft[VEH_MAXTYRE], vdl[VEH_MAXLINK];
 
     int naxle;

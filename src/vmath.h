@@ -55,7 +55,8 @@ VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
 
 /* model.c's exp_neg and tanh_fast's constants, as whole vectors in memory:
  * read through a pointer the compiler cannot see through, they stay
- * operands in memory instead of being broadcast into registers one by one */
+ * operands in memory instead of being built or broadcast into registers
+ * one by one (and kept there, or spilt, across the code around them) */
 VMATH_INLINE const vlane *tanh_consts(void)
 {
     static const vlane C[] = {
@@ -68,6 +69,18 @@ VMATH_INLINE const vlane *tanh_consts(void)
     const vlane *c = C;
     __asm__("" : "+r"(c));
     return c;
+}
+
+/* the bit patterns: the sign, all but the sign, and what turns the
+ * shifted sum's low bits k into the biased exponent k + 1023 (modulo 2^64) */
+VMATH_INLINE const vbits *tanh_bits(void)
+{
+    static const vbits B[] = {
+        VMATH_4(0x8000000000000000ULL), VMATH_4(0x7fffffffffffffffULL), VMATH_4(1023 - 0x4338000000000000ULL)
+    };
+    const vbits *b = B;
+    __asm__("" : "+r"(b));
+    return b;
 }
 
 /* model.c's exp_neg, lane by lane */
@@ -85,7 +98,7 @@ VMATH_INLINE vlane exp_neg_v(vlane y)
     vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
     vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
     vlane p = p07 + r8 * p8d;
-    vlane two = (vlane)(((vbits)ks - 0x4338000000000000ULL + 1023) << 52);
+    vlane two = (vlane)(((vbits)ks + tanh_bits()[2]) << 52);
     return p * two;
 }
 
@@ -93,13 +106,13 @@ VMATH_INLINE vlane exp_neg_v(vlane y)
 VMATH_INLINE vlane tanh_v(vlane x)
 {
     const vlane *C = tanh_consts();
-    const vbits sign = (vbits){ 0 } + 0x8000000000000000ULL;
-    vlane a = (vlane)((vbits)x & ~sign);
+    const vbits *B = tanh_bits();
+    vlane a = (vlane)((vbits)x & B[1]);
     vlane y = C[17] * a;
     y = sel((vmask)(y < C[18]), C[18], y);
     vlane e = exp_neg_v(y);
     vlane t = (C[4] - e) / (C[4] + e);
-    return (vlane)(((vbits)t & ~sign) | ((vbits)x & sign));
+    return (vlane)(((vbits)t & B[1]) | ((vbits)x & B[0]));
 }
 
 #pragma GCC diagnostic pop
