@@ -80,6 +80,33 @@ VMATH_INLINE vlane plus_minus(vlane x, vlane y)
     return __builtin_shuffle(x + y, x - y, odd);
 }
 
+/* four units' S and R at SR[2u], SR[2u + 1] */
+VMATH_INLINE void store_sr(double *sr, vlane S, vlane R)
+{
+    const vmask lo = { 0, 4, 1, 5 }, hi = { 2, 6, 3, 7 };
+    vstore(sr, __builtin_shuffle(S, R, lo));
+    vstore(sr + VEH_GU, __builtin_shuffle(S, R, hi));
+}
+
+/* x[s[0]], x[s[0] + 1], x[s[2]], x[s[2] + 1] */
+/* d[0 .. n) = s[0 .. n) for n >= VW, a vector at a time (the last may
+ * overlap the one before) */
+VMATH_INLINE void copy_v(double *restrict d, const double *restrict s, int n)
+{
+    int i = 0;
+    for (; i < n - VW; i += VW) vstore(d + i, vload(s + i));
+    vstore(d + n - VW, vload(s + n - VW));
+}
+
+/* x[s[0]], x[s[0] + 1], x[s[2]], x[s[2] + 1], from two loads of four (x
+ * must extend two past s[0] + 1 and s[2] + 1: the lanes read past the pairs
+ * are dropped) */
+VMATH_INLINE vlane gather_pairs(const double *x, const int *s)
+{
+    const vmask lo_lo = { 0, 1, 4, 5 };
+    return __builtin_shuffle(vload(x + s[0]), vload(x + s[2]), lo_lo);
+}
+
 /* the forces of a group's links (up on their upper bodies) at
  * compressions d, rates dd: F = k d + c dd, plus fr tanh(dd / vmu) where fr
  * is not 0, plus kbs (d - fd) past the stop; each lane as one link alone */
@@ -165,10 +192,10 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
     const Vehicle *v = m->veh;
     const int n = v->ndof;
     const double *q = y, *w = y + n;
-    /* rows of vectors, two per group (see Vehicle): S and R of every group
-     * and the zeros; Delta_a and Delta_b of the link groups; Fa and Fb of
-     * the tyre groups */
-    double SR[VEH_GU * (2 * (VEH_MAXLINK + VEH_MAXTYRE) / VEH_GU + 1)] __attribute__((aligned(32)));
+    /* rows of vectors, two per group (see Vehicle): S and R of every unit
+     * and the zeros (and four to spare for gather_pairs); Delta_a and Delta_b
+     * of the link groups; Fa and Fb of the tyre groups */
+    double SR[VEH_GU * (2 * (VEH_MAXLINK + VEH_MAXTYRE) / VEH_GU + 2)] __attribute__((aligned(32)));
     double DL[2 * VEH_MAXLINK] __attribute__((aligned(32))), FV[2 * VEH_MAXTYRE] __attribute__((aligned(32)));
 
     for (int g = 0; g < v->nlgrp; g++) {
@@ -180,11 +207,13 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         vlane z = (c0 * gather(q, i[0]) + c1 * gather(q, i[1])) + (c2 * gather(q, i[2]) + c3 * gather(q, i[3]));
         vlane zd = (c0 * gather(w, i[0]) + c1 * gather(w, i[1])) + (c2 * gather(w, i[2]) + c3 * gather(w, i[3]));
         vlane p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]), pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
-        vlane da = z + p, Fa = link_force(G, da, zd + pd), S = Fa, R = Fa;
-        vstore(DL + 2 * VEH_GU * g, da);
+        vlane da = z + p, db = z - p, Fa = link_force(G, da, zd + pd), S = Fa, R = Fa;
+        if (D) {
+            if (v->vdrun) store_sr(DL + 2 * VEH_GU * g, da, db);   /* element order */
+            else { vstore(DL + 2 * VEH_GU * g, da); vstore(DL + 2 * VEH_GU * g + VEH_GU, db); }
+        }
         if (G->pair) {
-            vlane db = z - p, Fb = link_force(G, db, zd - pd);
-            vstore(DL + 2 * VEH_GU * g + VEH_GU, db);
+            vlane Fb = link_force(G, db, zd - pd);
             S = Fa + Fb;
             R = Fa - Fb;
             if (!G->allpair) {
@@ -194,8 +223,7 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
                 R = sel(pm, R, Fa);
             }
         }
-        vstore(SR + 2 * VEH_GU * g, S);
-        vstore(SR + 2 * VEH_GU * g + VEH_GU, R);
+        store_sr(SR + 2 * VEH_GU * g, S, R);
     }
     double *ST = SR + 2 * VEH_GU * v->nlgrp;
     for (int g = 0; g < v->ntgrp; g++) {
@@ -222,8 +250,7 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
                 R = sel(pm, R, Ta);
             }
         }
-        vstore(ST + 2 * VEH_GU * g, S);
-        vstore(ST + 2 * VEH_GU * g + VEH_GU, R);
+        store_sr(ST + 2 * VEH_GU * g, S, R);
     }
     for (int h = 0; h < v->ntpair; h++) {
         /* two pairs, an element in each lane: e, e + 1, e + 2, e + 3 */
@@ -241,15 +268,29 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         const vmask first = { 0, 0, 2, 2 }, second = { 1, 1, 3, 3 };
         vstore(ST + VEH_GU * h, plus_minus(__builtin_shuffle(T, first), __builtin_shuffle(T, second)));
     }
-    if (FT)
-        for (int t = 0; t < v->ntyre; t++) FT[t] = FV[v->vft[t]];
-    if (D)
-        for (int k = 0; k < v->nsusp; k++) D[k] = DL[v->vdl[k]];
+    if (FT) {
+        if (v->ntpair && v->ntyre >= VW) copy_v(FT, FV, v->ntyre);
+        else for (int t = 0; t < v->ntyre; t++) FT[t] = FV[v->vft[t]];
+    }
+    if (D) {
+        if (v->vdrun) copy_v(D, DL, v->nsusp);
+        else for (int k = 0; k < v->nsusp; k++) D[k] = DL[v->vdl[k]];
+    }
     /* padding terms: coefficient 0 on the slot that holds 0, adding exactly 0 */
     vstore(SR + v->vzslot, splat(0.0));
     if (v->ndgrp) {
-        /* four DOFs at a time */
-        for (int g = 0; g < v->ndgrp; g++) {
+        /* four DOFs at a time, the paired groups first */
+        int g = 0;
+        for (; g < v->npgrp; g++) {
+            const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
+            const double (*c)[VEH_GU] = v->vdcoef[g];
+            vstore(dy + d0, vload(w + d0));
+            vlane a = vload(c[0]) * gather_pairs(SR, s[0]) + vload(c[1]) * gather_pairs(SR, s[1]);
+            if (v->gw == 3) a = a + vload(c[2]) * gather_pairs(SR, s[2]);
+            else a = a + (vload(c[2]) * gather_pairs(SR, s[2]) + vload(c[3]) * gather_pairs(SR, s[3]));
+            vstore(dy + n + d0, a);
+        }
+        for (; g < v->ndgrp; g++) {
             const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
             const double (*c)[VEH_GU] = v->vdcoef[g];
             vstore(dy + d0, vload(w + d0));

@@ -331,20 +331,29 @@ static void fill_group(VehGroup *G, const VehUnit *U, int n)
     }
 }
 
-/* unit u's (link units, then tyre units) lane in model.c's row of vectors:
- * vector 2g (S, or Fa, Delta_a) or 2g + 1 (R, Fb, Delta_b) of its group g;
- * the pairs of pairs put S, R of tyre unit u at 2u, 2u + 1 after the links */
+/* unit u's (link units, then tyre units) lane in model.c's rows of
+ * vectors of Fa, Fb and Delta_a, Delta_b: vector 2g (a) or 2g + 1 (b) of
+ * its group g */
 static int group_lane(const Vehicle *v, int u, int second)
 {
-    if (u >= v->nlunit && v->ntpair) return 2 * VEH_GU * v->nlgrp + 2 * (u - v->nlunit) + second;
     int g = u < v->nlunit ? u / VEH_GU : v->nlgrp + (u - v->nlunit) / VEH_GU;
     int j = u < v->nlunit ? u % VEH_GU : (u - v->nlunit) % VEH_GU;
     return (2 * g + second) * VEH_GU + j;
 }
 
+/* gather slot (see Vehicle) in model.c's SR */
 static int group_slot(const Vehicle *v, int slot)
 {
-    return slot == v->zslot ? v->vzslot : group_lane(v, slot / 2, slot % 2);
+    if (slot == v->zslot) return v->vzslot;
+    int u = slot / 2;
+    return slot + (u < v->nlunit ? 0 : 2 * (VEH_GU * v->nlgrp - v->nlunit));
+}
+
+/* 1 when term j of DOF group g reads two runs of two slots */
+static int paired(const Vehicle *v, int g, int j)
+{
+    const int *s = v->vdslot[g][j];
+    return s[1] == s[0] + 1 && s[3] == s[2] + 1;
 }
 
 /* the tyres as pairs of pairs, when every unit is a pair in element order
@@ -395,6 +404,30 @@ static void build_groups(Vehicle *v)
                 v->vdslot[g][j][l] = v->vpslot[v->vd[g] + l][j];
                 v->vdcoef[g][j][l] = v->gpcoef[v->vd[g] + l][j];
             }
+        /* two padding slots in a row: the zeros' first two */
+        for (int j = 0; j < 4; j++)
+            for (int l = 0; l < VEH_GU; l += 2)
+                if (v->vdslot[g][j][l] == v->vzslot && v->vdslot[g][j][l + 1] == v->vzslot)
+                    v->vdslot[g][j][l + 1] = v->vzslot + 1;
+    }
+    /* the paired groups first (the order of the groups is free: each
+     * writes its own DOFs) */
+    v->npgrp = 0;
+    for (int g = 0; g < v->ndgrp; g++) {
+        int all = 1;
+        for (int j = 0; j < v->gw; j++) all &= paired(v, g, j);
+        if (!all) continue;
+        int d = v->vd[g], s[4][VEH_GU];
+        double c[4][VEH_GU];
+        memcpy(s, v->vdslot[g], sizeof s);
+        memcpy(c, v->vdcoef[g], sizeof c);
+        int p = v->npgrp++;
+        v->vd[g] = v->vd[p];
+        memcpy(v->vdslot[g], v->vdslot[p], sizeof s);
+        memcpy(v->vdcoef[g], v->vdcoef[p], sizeof c);
+        v->vd[p] = d;
+        memcpy(v->vdslot[p], s, sizeof s);
+        memcpy(v->vdcoef[p], c, sizeof c);
     }
     /* the tyre groups' own row: Fa, Fb of tyre group g at vectors 2g, 2g + 1
      * (the pairs of pairs: element order) */
@@ -410,6 +443,10 @@ static void build_groups(Vehicle *v)
         if (v->lu[u].pair) dl[v->lu[u].e + 1] = group_lane(v, u, 1);
     }
     for (int k = 0; k < v->nsusp; k++) v->vdl[k] = dl[v->susp_link[k]];
+    /* then model.c keeps Delta in element order and copies D from it */
+    v->vdrun = v->nsusp >= VEH_GU;
+    for (int u = 0; u < v->nlunit; u++) v->vdrun &= v->lu[u].pair && v->lu[u].e == 2 * u;
+    for (int k = 0; k < v->nsusp; k++) v->vdrun &= v->susp_link[k] == k;
 }
 
 Vehicle *vehicle_new(const VehDesc *src, char *err, size_t errlen)

@@ -147,12 +147,15 @@ typedef struct Vehicle {
     double gpcoef[VEH_MAXDOF][4];
 
     /* the same units in groups of VEH_GU for model.c (lanes.c keeps to lu
-     * and tu).  Its SR is a row of vectors, a group's sums S then its
-     * differences R (link groups first), then a vector of zeros: the gather's
-     * slots renumbered for it (vslot for gslot, vzslot for zslot, vpslot for
-     * gpslot), and the padded gather as groups of four DOFs, dof vd[g] ..
-     * vd[g] + 3 (the last group ends at ndof and may overlap the one before;
-     * none when gw is 0 or ndof < 4), [term][dof] */
+     * and tu).  Its SR holds S and R of each unit (slots 2u, 2u + 1 of its
+     * kind), the link groups' units, then the tyres' (from slot 2 VEH_GU
+     * nlgrp), then four zeros: the gather's slots renumbered for it (vslot
+     * for gslot, vzslot for zslot, vpslot for gpslot), and the padded
+     * gather as groups of four DOFs, dof vd[g] .. vd[g] + 3 (the last group
+     * ends at ndof and may overlap the one before; none when gw is 0 or
+     * ndof < 4), [term][dof].  The first npgrp groups read every term in
+     * two runs of two slots, vdslot[g][j][0] and [2] and the slots after
+     * them (the DOFs of axles and their units in a row often do) */
     int nlgrp, ntgrp;
     VehGroup lg[VEH_MAXLINK / VEH_GU], tg[VEH_MAXTYRE / VEH_GU];
     /* the tyres in pairs of pairs instead of tyre groups (ntgrp 0), when
@@ -160,7 +163,7 @@ typedef struct Vehicle {
     int ntpair;
     VehTPair tp[VEH_MAXTYRE / VEH_GU];
     int vslot[6 * VEH_MAXLINK + 3 * VEH_MAXTYRE], vzslot, vpslot[VEH_MAXDOF][4];
-    int ndgrp, vd[VEH_MAXDOF / VEH_GU];
+    int ndgrp, npgrp, vd[VEH_MAXDOF / VEH_GU];
     int vdslot[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     double vdcoef[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     /* where model.c finds tyre t's force (FT) and suspension link k's
@@ -168,6 +171,7 @@ typedef struct Vehicle {
      * forces in element order, from the pairs of pairs), and Delta_a,
      * Delta_b per link group */
     int vft[VEH_MAXTYRE], vdl[VEH_MAXLINK];
+    int vdrun;                          /* 1: D is links 0 .. nsusp - 1 (>= 4), every unit a pair in element order */
 
     int naxle;
     double axle_FS[VEH_MAXTYRE];        /* static axle loads, N */
