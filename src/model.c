@@ -108,14 +108,15 @@ VMATH_INLINE vlane gather_pairs(const double *x, const int *s)
 }
 
 /* the forces of a group's links (up on their upper bodies) at
- * compressions d, rates dd: F = k d + c dd, plus fr tanh(dd / vmu) where fr
- * is not 0, plus kbs (d - fd) past the stop; each lane as one link alone */
-VMATH_INLINE vlane link_force(const VehGroup *G, vlane d, vlane dd)
+ * compressions d, rates dd, and th = tanh(dd / vmu) where the group has
+ * friction: F = k d + c dd, plus fr th where fr is not 0, plus
+ * kbs (d - fd) past the stop; each lane as one link alone */
+VMATH_INLINE vlane link_force(const VehGroup *G, vlane d, vlane dd, vlane th)
 {
     vlane F = vload(G->k) * d + vload(G->c) * dd;
     if (G->fric) {
         vlane fr = vload(G->fr);
-        F = sel(fr != 0.0, F + fr * tanh_v(dd * vload(G->inv_vmu)), F);
+        F = sel(fr != 0.0, F + fr * th, F);
     }
     vlane fd = vload(G->fd);
     return sel(d > fd, F + vload(G->kbs) * (d - fd), F);
@@ -207,13 +208,27 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         vlane z = (c0 * gather(q, i[0]) + c1 * gather(q, i[1])) + (c2 * gather(q, i[2]) + c3 * gather(q, i[3]));
         vlane zd = (c0 * gather(w, i[0]) + c1 * gather(w, i[1])) + (c2 * gather(w, i[2]) + c3 * gather(w, i[3]));
         vlane p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]), pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
-        vlane da = z + p, db = z - p, Fa = link_force(G, da, zd + pd), S = Fa, R = Fa;
+        vlane da = z + p, db = z - p, dda = zd + pd, ddb = zd - pd, tha = da, thb = db;
+        if (G->fric) {
+            /* the friction's tanh: of a and b in one vector when only units
+             * 0 and 1 of the group have friction */
+            vlane inv_vmu = vload(G->inv_vmu), xa = dda * inv_vmu, xb = ddb * inv_vmu;
+            if (G->fric01) {
+                const vmask lo_lo = { 0, 1, 4, 5 }, hi = { 2, 3, 2, 3 };
+                tha = tanh_v(__builtin_shuffle(xa, xb, lo_lo));
+                thb = __builtin_shuffle(tha, hi);
+            } else {
+                tha = tanh_v(xa);
+                if (G->pair) thb = tanh_v(xb);
+            }
+        }
+        vlane Fa = link_force(G, da, dda, tha), S = Fa, R = Fa;
         if (D) {
             if (v->vdrun) store_sr(DL + 2 * VEH_GU * g, da, db);   /* element order */
             else { vstore(DL + 2 * VEH_GU * g, da); vstore(DL + 2 * VEH_GU * g + VEH_GU, db); }
         }
         if (G->pair) {
-            vlane Fb = link_force(G, db, zd - pd);
+            vlane Fb = link_force(G, db, ddb, thb);
             S = Fa + Fb;
             R = Fa - Fb;
             if (!G->allpair) {

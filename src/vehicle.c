@@ -311,7 +311,7 @@ static void build_gather(Vehicle *v)
 static void fill_group(VehGroup *G, const VehUnit *U, int n)
 {
     memset(G, 0, sizeof *G);
-    G->allpair = 1;
+    G->allpair = G->fric01 = 1;
     for (int j = 0; j < VEH_GU; j++) {
         G->fd[j] = INFINITY;
         if (j >= n) continue;
@@ -326,6 +326,7 @@ static void fill_group(VehGroup *G, const VehUnit *U, int n)
         G->e[j] = u->e;
         G->pairm[j] = u->pair ? -1 : 0;
         G->fric |= u->fr != 0.0;
+        if (j >= 2 && u->fr != 0.0) G->fric01 = 0;
         G->pair |= u->pair;
         G->allpair &= u->pair;
     }

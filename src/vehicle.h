@@ -87,6 +87,7 @@ typedef struct VehGroup {
     int zd[4][VEH_GU], pd[2][VEH_GU];
     int e[VEH_GU];                      /* first element (tyres: where the road is read) */
     int fric, pair, allpair;            /* some unit has friction; some is a pair; all are */
+    int fric01;                         /* the units with friction are among units 0 and 1 */
 } VehGroup;
 
 /* two tyre pairs in one vector, for model.c when every tyre unit is a pair
