@@ -89,6 +89,16 @@ VMATH_INLINE void store_sr(double *sr, vlane S, vlane R)
 }
 
 /* x[s[0]], x[s[0] + 1], x[s[2]], x[s[2] + 1] */
+/* two doubles: x[s[0]], x[s[1]]; from memory */
+typedef double vhalf __attribute__((vector_size(2 * sizeof(double))));
+VMATH_INLINE vhalf gather_h(const double *x, const int *s) { return (vhalf){ x[s[0]], x[s[1]] }; }
+VMATH_INLINE vhalf hload(const double *p)
+{
+    vhalf x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
 /* d[0 .. n) = s[0 .. n) for n >= VW, a vector at a time (the last may
  * overlap the one before) */
 VMATH_INLINE void copy_v(double *restrict d, const double *restrict s, int n)
@@ -313,6 +323,16 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
             if (v->gw == 3) a = a + vload(c[2]) * gather(SR, s[2]);
             else a = a + (vload(c[2]) * gather(SR, s[2]) + vload(c[3]) * gather(SR, s[3]));
             vstore(dy + n + d0, a);
+        }
+        if (v->vd2 >= 0) {
+            /* the last two DOFs, two lanes */
+            const int d0 = v->vd2, (*s)[2] = v->vd2slot;
+            const double (*c)[2] = v->vd2coef;
+            memcpy(dy + d0, w + d0, 2 * sizeof(double));
+            vhalf a = hload(c[0]) * gather_h(SR, s[0]) + hload(c[1]) * gather_h(SR, s[1]);
+            if (v->gw == 3) a = a + hload(c[2]) * gather_h(SR, s[2]);
+            else a = a + (hload(c[2]) * gather_h(SR, s[2]) + hload(c[3]) * gather_h(SR, s[3]));
+            memcpy(dy + n + d0, &a, sizeof a);
         }
         return;
     }

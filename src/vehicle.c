@@ -398,6 +398,16 @@ static void build_groups(Vehicle *v)
             for (int j = 0; j < 4; j++) v->vpslot[i][j] = group_slot(v, v->gpslot[i][j]);
         if (v->ndof >= VEH_GU) v->ndgrp = (v->ndof + VEH_GU - 1) / VEH_GU;
     }
+    v->vd2 = -1;
+    if (v->ndgrp && v->ndof % VEH_GU == 2) {
+        v->ndgrp--;
+        v->vd2 = v->ndof - 2;
+        for (int j = 0; j < 4; j++)
+            for (int l = 0; l < 2; l++) {
+                v->vd2slot[j][l] = v->vpslot[v->vd2 + l][j];
+                v->vd2coef[j][l] = v->gpcoef[v->vd2 + l][j];
+            }
+    }
     for (int g = 0; g < v->ndgrp; g++) {
         v->vd[g] = VEH_GU * g < v->ndof - VEH_GU ? VEH_GU * g : v->ndof - VEH_GU;
         for (int j = 0; j < 4; j++)

@@ -154,7 +154,7 @@ typedef struct Vehicle {
      * for gslot, vzslot for zslot, vpslot for gpslot), and the padded
      * gather as groups of four DOFs, dof vd[g] .. vd[g] + 3 (the last group
      * ends at ndof and may overlap the one before; none when gw is 0 or
-     * ndof < 4), [term][dof].  The first npgrp groups read every term in
+     * ndof < 4; see vd2), [term][dof].  The first npgrp groups read every term in
      * two runs of two slots, vdslot[g][j][0] and [2] and the slots after
      * them (the DOFs of axles and their units in a row often do) */
     int nlgrp, ntgrp;
@@ -167,6 +167,10 @@ typedef struct Vehicle {
     int ndgrp, npgrp, vd[VEH_MAXDOF / VEH_GU];
     int vdslot[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     double vdcoef[VEH_MAXDOF / VEH_GU][4][VEH_GU];
+    /* when ndof % 4 is 2, its last two DOFs vd2, vd2 + 1 as a half group
+     * (-1: none) */
+    int vd2, vd2slot[4][2];
+    double vd2coef[4][2];
     /* where model.c finds tyre t's force (FT) and suspension link k's
      * compression (D): in its row of vectors Fa, Fb per tyre group (or the
      * forces in element order, from the pairs of pairs), and Delta_a,
