@@ -216,8 +216,12 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         vlane cp0 = vload(G->pc[0]), cp1 = vload(G->pc[1]);
         /* two short sums, not one chain: the lower body's terms, the upper's */
         vlane z = (c0 * gather(q, i[0]) + c1 * gather(q, i[1])) + (c2 * gather(q, i[2]) + c3 * gather(q, i[3]));
+        vlane p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]);
+        /* the rates' gathers read their indices again: the compiler would
+         * keep all 24 in registers from the compressions' and spill them */
+        __asm__("" ::: "memory");
         vlane zd = (c0 * gather(w, i[0]) + c1 * gather(w, i[1])) + (c2 * gather(w, i[2]) + c3 * gather(w, i[3]));
-        vlane p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]), pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
+        vlane pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
         vlane da = z + p, db = z - p, dda = zd + pd, ddb = zd - pd, tha = da, thb = db;
         if (G->fric) {
             /* the friction's tanh: of a and b in one vector when only units
