@@ -310,6 +310,14 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
     if (v->ndgrp) {
         /* four DOFs at a time, the paired groups first */
         int g = 0;
+        for (; g < v->np2grp; g++) {
+            /* the padding terms add (0 * 0 (+ 0 * 0)), exactly +0 */
+            const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
+            const double (*c)[VEH_GU] = v->vdcoef[g];
+            vstore(dy + d0, vload(w + d0));
+            vlane a = vload(c[0]) * gather_pairs(SR, s[0]) + vload(c[1]) * gather_pairs(SR, s[1]);
+            vstore(dy + n + d0, a + splat(0.0));
+        }
         for (; g < v->npgrp; g++) {
             const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
             const double (*c)[VEH_GU] = v->vdcoef[g];

@@ -421,12 +421,15 @@ static void build_groups(Vehicle *v)
                 if (v->vdslot[g][j][l] == v->vzslot && v->vdslot[g][j][l + 1] == v->vzslot)
                     v->vdslot[g][j][l + 1] = v->vzslot + 1;
     }
-    /* the paired groups first (the order of the groups is free: each
-     * writes its own DOFs) */
-    v->npgrp = 0;
-    for (int g = 0; g < v->ndgrp; g++) {
+    /* the paired groups with two terms first, then the other paired ones
+     * (the order of the groups is free: each writes its own DOFs) */
+    v->npgrp = v->np2grp = 0;
+    for (int pass = 0; pass < 2; pass++)
+    for (int g = v->npgrp; g < v->ndgrp; g++) {
         int all = 1;
         for (int j = 0; j < v->gw; j++) all &= paired(v, g, j);
+        for (int j = 2; j < v->gw && pass == 0; j++)
+            for (int l = 0; l < VEH_GU; l++) all &= v->vdslot[g][j][l] >= v->vzslot;
         if (!all) continue;
         int d = v->vd[g], s[4][VEH_GU];
         double c[4][VEH_GU];
@@ -439,6 +442,7 @@ static void build_groups(Vehicle *v)
         v->vd[p] = d;
         memcpy(v->vdslot[p], s, sizeof s);
         memcpy(v->vdcoef[p], c, sizeof c);
+        if (pass == 0) v->np2grp = v->npgrp;
     }
     /* the tyre groups' own row: Fa, Fb of tyre group g at vectors 2g, 2g + 1
      * (the pairs of pairs: element order) */

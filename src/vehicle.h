@@ -156,7 +156,8 @@ typedef struct Vehicle {
      * ends at ndof and may overlap the one before; none when gw is 0 or
      * ndof < 4; see vd2), [term][dof].  The first npgrp groups read every term in
      * two runs of two slots, vdslot[g][j][0] and [2] and the slots after
-     * them (the DOFs of axles and their units in a row often do) */
+     * them (the DOFs of axles and their units in a row often do), and of
+     * those the first np2grp have padding only past their first two terms */
     int nlgrp, ntgrp;
     VehGroup lg[VEH_MAXLINK / VEH_GU], tg[VEH_MAXTYRE / VEH_GU];
     /* the tyres in pairs of pairs instead of tyre groups (ntgrp 0), when
@@ -164,7 +165,7 @@ typedef struct Vehicle {
     int ntpair;
     VehTPair tp[VEH_MAXTYRE / VEH_GU];
     int vslot[6 * VEH_MAXLINK + 3 * VEH_MAXTYRE], vzslot, vpslot[VEH_MAXDOF][4];
-    int ndgrp, npgrp, vd[VEH_MAXDOF / VEH_GU];
+    int ndgrp, np2grp, npgrp, vd[VEH_MAXDOF / VEH_GU];
     int vdslot[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     double vdcoef[VEH_MAXDOF / VEH_GU][4][VEH_GU];
     /* when ndof % 4 is 2, its last two DOFs vd2, vd2 + 1 as a half group
