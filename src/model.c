@@ -3,7 +3,12 @@
  * compiled rows of vehicle.c: each element's compression (or wheel
  * displacement) is a short dot product with the state, and its force goes
  * back through the same row (J^T F).  Mirror pairs are summed pairwise before
- * they reach a DOF, so mirrored roads give mirrored results to the last bit. */
+ * they reach a DOF, so mirrored roads give mirrored results to the last bit.
+ * The right-hand side takes four units (or two tyre pairs, or four DOFs) at
+ * a time in the lanes of a vector (vmath.h; AVX2 where the CPU has it), from
+ * the groups vehicle.c compiles: each lane computes its element with the
+ * scalar formulas' operations in their order, so the values are those of
+ * one element at a time, to the last bit, and lanes.c's. */
 #include "model.h"
 #include "vmath.h"
 #include <math.h>
@@ -195,7 +200,8 @@ void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT
 /* The units four at a time (Vehicle's groups), a unit in each lane of a
  * vector, the arms of the force laws selected per lane: every value is
  * computed by the operations of the one-element formulas (vrsh-model(7),
- * FORCES) in one order, the order lanes.c keeps too. */
+ * FORCES) in one order, the order lanes.c keeps too (tests/c/test_lanes.c).
+ * Padding lanes compute values that are never stored where a result is. */
 VMATH_CLONES
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D)
