@@ -85,6 +85,26 @@ VMATH_INLINE vlane plus_minus(vlane x, vlane y)
     return __builtin_shuffle(x + y, x - y, odd);
 }
 
+/* two tyre pairs (Vehicle's VehTPair h, an element in each lane: e, e + 1,
+ * e + 2, e + 3), their second Z term's values q1, w1 given: forces into FV,
+ * S and R into ST */
+VMATH_INLINE void tyre_pairs(const VehTPair *P, const double *q, const double *w, vlane q1, vlane w1,
+                             const ModelRoad *in, int h, double *FV, double *ST)
+{
+    vlane c0 = vload(P->zc[0]), c1 = vload(P->zc[1]), cp = vload(P->pc);
+    vlane z = c0 * gather2(q, P->zd[0]) + c1 * q1;
+    vlane zd = c0 * gather2(w, P->zd[0]) + c1 * w1;
+    vlane p = cp * gather2(q, P->pd), pd = cp * gather2(w, P->pd);
+    vlane u = vload(in->r + VEH_GU * h) - plus_minus(z, p), ud = vload(in->rd + VEH_GU * h) - plus_minus(zd, pd);
+    vmask on = vload(P->dS) + u > 0.0;
+    vlane F = vload(P->FS) + vload(P->k) * u + vload(P->c) * ud;
+    F = sel(on & (F > 0.0), F, splat(0.0));
+    vstore(FV + VEH_GU * h, F);
+    vlane T = F - vload(P->FS);
+    const vmask first = { 0, 0, 2, 2 }, second = { 1, 1, 3, 3 };
+    vstore(ST + VEH_GU * h, plus_minus(__builtin_shuffle(T, first), __builtin_shuffle(T, second)));
+}
+
 /* four units' S and R at SR[2u], SR[2u + 1] */
 VMATH_INLINE void store_sr(double *sr, vlane S, vlane R)
 {
@@ -287,21 +307,15 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         }
         store_sr(ST + 2 * VEH_GU * g, S, R);
     }
-    for (int h = 0; h < v->ntpair; h++) {
-        /* two pairs, an element in each lane: e, e + 1, e + 2, e + 3 */
-        const VehTPair *P = &v->tp[h];
-        vlane c0 = vload(P->zc[0]), c1 = vload(P->zc[1]), cp = vload(P->pc);
-        vlane z = c0 * gather2(q, P->zd[0]) + c1 * gather2(q, P->zd[1]);
-        vlane zd = c0 * gather2(w, P->zd[0]) + c1 * gather2(w, P->zd[1]);
-        vlane p = cp * gather2(q, P->pd), pd = cp * gather2(w, P->pd);
-        vlane u = vload(in->r + VEH_GU * h) - plus_minus(z, p), ud = vload(in->rd + VEH_GU * h) - plus_minus(zd, pd);
-        vmask on = vload(P->dS) + u > 0.0;
-        vlane F = vload(P->FS) + vload(P->k) * u + vload(P->c) * ud;
-        F = sel(on & (F > 0.0), F, splat(0.0));
-        vstore(FV + VEH_GU * h, F);
-        vlane T = F - vload(P->FS);
-        const vmask first = { 0, 0, 2, 2 }, second = { 1, 1, 3, 3 };
-        vstore(ST + VEH_GU * h, plus_minus(__builtin_shuffle(T, first), __builtin_shuffle(T, second)));
+    if (v->tz1 >= 0) {
+        /* every tyre's second Z term is padding on one DOF: loaded once */
+        const vlane q1 = splat(q[v->tz1]), w1 = splat(w[v->tz1]);
+        for (int h = 0; h < v->ntpair; h++) tyre_pairs(&v->tp[h], q, w, q1, w1, in, h, FV, ST);
+    } else {
+        for (int h = 0; h < v->ntpair; h++) {
+            const VehTPair *P = &v->tp[h];
+            tyre_pairs(P, q, w, gather2(q, P->zd[1]), gather2(w, P->zd[1]), in, h, FV, ST);
+        }
     }
     if (FT) {
         if (v->ntpair && v->ntyre >= VW) copy_v(FT, FV, v->ntyre);

@@ -362,11 +362,15 @@ static int paired(const Vehicle *v, int g, int j)
 static void build_tpairs(Vehicle *v)
 {
     v->ntpair = 0;
+    v->tz1 = -1;
     for (int u = 0; u < v->ntunit; u++)
         if (!v->tu[u].pair || v->tu[u].e != 2 * u) return;
     int np = (v->ntunit + 1) / 2;
     if (v->ntunit == 0 || 2 * v->ntunit != v->ntyre || VEH_GU * np > VEH_MAXTYRE) return;
     v->ntpair = np;
+    v->tz1 = v->tu[0].zd[1];
+    for (int u = 0; u < v->ntunit; u++) if (v->tu[u].zd[1] != v->tz1) v->tz1 = -1;
+    if (v->ntunit % 2 && v->tz1 != 0) v->tz1 = -1;   /* the padding unit's is 0 */
     for (int h = 0; h < np; h++) {
         VehTPair *P = &v->tp[h];
         memset(P, 0, sizeof *P);

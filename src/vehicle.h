@@ -162,7 +162,7 @@ typedef struct Vehicle {
     VehGroup lg[VEH_MAXLINK / VEH_GU], tg[VEH_MAXTYRE / VEH_GU];
     /* the tyres in pairs of pairs instead of tyre groups (ntgrp 0), when
      * they allow: ntpair vectors, their S, R in unit order (2u, 2u + 1) */
-    int ntpair;
+    int ntpair, tz1;                    /* tz1: the DOF of every second Z term, when one (else -1) */
     VehTPair tp[VEH_MAXTYRE / VEH_GU];
     int vslot[6 * VEH_MAXLINK + 3 * VEH_MAXTYRE], vzslot, vpslot[VEH_MAXDOF][4];
     int ndgrp, np2grp, npgrp, vd[VEH_MAXDOF / VEH_GU];
