@@ -129,7 +129,10 @@ VMATH_INLINE vhalf hload(const double *p)
 VMATH_INLINE void copy_v(double *restrict d, const double *restrict s, int n)
 {
     int i = 0;
-    for (; i < n - VW; i += VW) vstore(d + i, vload(s + i));
+    for (; i < n - VW; i += VW) {
+        vstore(d + i, vload(s + i));
+        __asm__("");   /* not a call of memcpy for a few vectors */
+    }
     vstore(d + n - VW, vload(s + n - VW));
 }
 
