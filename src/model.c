@@ -87,7 +87,8 @@ VMATH_INLINE vlane plus_minus(vlane x, vlane y)
 
 /* two tyre pairs (Vehicle's VehTPair h, an element in each lane: e, e + 1,
  * e + 2, e + 3), their second Z term's values q1, w1 given: forces into FV,
- * S and R into ST */
+ * S and R into ST.  The road is read four elements at a time (past the
+ * last tyre into the padding lanes of an odd last pair, within ModelRoad) */
 VMATH_INLINE void tyre_pairs(const VehTPair *P, const double *q, const double *w, vlane q1, vlane w1,
                              const ModelRoad *in, int h, double *FV, double *ST)
 {
@@ -113,7 +114,6 @@ VMATH_INLINE void store_sr(double *sr, vlane S, vlane R)
     vstore(sr + VEH_GU, __builtin_shuffle(S, R, hi));
 }
 
-/* x[s[0]], x[s[0] + 1], x[s[2]], x[s[2] + 1] */
 /* two doubles: x[s[0]], x[s[1]]; from memory */
 typedef double vhalf __attribute__((vector_size(2 * sizeof(double))));
 VMATH_INLINE vhalf gather_h(const double *x, const int *s) { return (vhalf){ x[s[0]], x[s[1]] }; }
