@@ -308,6 +308,166 @@ static void build_gather(Vehicle *v)
     }
 }
 
+static void fill_group(VehGroup *G, const VehUnit *U, int n)
+{
+    memset(G, 0, sizeof *G);
+    G->allpair = G->fric01 = 1;
+    for (int j = 0; j < VEH_GU; j++) {
+        G->fd[j] = INFINITY;
+        if (j >= n) continue;
+        const VehUnit *u = &U[j];
+        for (int t = 0; t < 4; t++) { G->zd[t][j] = u->zd[t]; G->zc[t][j] = u->zc[t]; }
+        for (int t = 0; t < 2; t++) {
+            G->pd[t][j] = u->pd[t]; G->pc[t][j] = u->pc[t];
+            G->FS[t][j] = u->FS[t]; G->dS[t][j] = u->dS[t];
+        }
+        G->k[j] = u->k; G->c[j] = u->c; G->fr[j] = u->fr; G->inv_vmu[j] = u->inv_vmu;
+        G->kbs[j] = u->kbs; G->fd[j] = u->fd;
+        G->e[j] = u->e;
+        G->pairm[j] = u->pair ? -1 : 0;
+        G->fric |= u->fr != 0.0;
+        if (j >= 2 && u->fr != 0.0) G->fric01 = 0;
+        G->pair |= u->pair;
+        G->allpair &= u->pair;
+    }
+}
+
+/* unit u's (link units, then tyre units) lane in model.c's rows of
+ * vectors of Fa, Fb and Delta_a, Delta_b: vector 2g (a) or 2g + 1 (b) of
+ * its group g */
+static int group_lane(const Vehicle *v, int u, int second)
+{
+    int g = u < v->nlunit ? u / VEH_GU : v->nlgrp + (u - v->nlunit) / VEH_GU;
+    int j = u < v->nlunit ? u % VEH_GU : (u - v->nlunit) % VEH_GU;
+    return (2 * g + second) * VEH_GU + j;
+}
+
+/* gather slot (see Vehicle) in model.c's SR */
+static int group_slot(const Vehicle *v, int slot)
+{
+    if (slot == v->zslot) return v->vzslot;
+    int u = slot / 2;
+    return slot + (u < v->nlunit ? 0 : 2 * (VEH_GU * v->nlgrp - v->nlunit));
+}
+
+/* 1 when term j of DOF group g reads two runs of two slots */
+static int paired(const Vehicle *v, int g, int j)
+{
+    const int *s = v->vdslot[g][j];
+    return s[1] == s[0] + 1 && s[3] == s[2] + 1;
+}
+
+/* the tyres as pairs of pairs, when every unit is a pair in element order
+ * (and the road read four elements at a time stays within ModelRoad) */
+static void build_tpairs(Vehicle *v)
+{
+    v->ntpair = 0;
+    v->tz1 = -1;
+    for (int u = 0; u < v->ntunit; u++)
+        if (!v->tu[u].pair || v->tu[u].e != 2 * u) return;
+    int np = (v->ntunit + 1) / 2;
+    if (v->ntunit == 0 || 2 * v->ntunit != v->ntyre || VEH_GU * np > VEH_MAXTYRE) return;
+    v->ntpair = np;
+    v->tz1 = v->tu[0].zd[1];
+    for (int u = 0; u < v->ntunit; u++) if (v->tu[u].zd[1] != v->tz1) v->tz1 = -1;
+    if (v->ntunit % 2 && v->tz1 != 0) v->tz1 = -1;   /* the padding unit's is 0 */
+    for (int h = 0; h < np; h++) {
+        VehTPair *P = &v->tp[h];
+        memset(P, 0, sizeof *P);
+        for (int j = 0; j < 2 && 2 * h + j < v->ntunit; j++) {
+            const VehUnit *U = &v->tu[2 * h + j];
+            P->zd[0][j] = U->zd[0]; P->zd[1][j] = U->zd[1]; P->pd[j] = U->pd[0];
+            for (int s = 0; s < 2; s++) {
+                int l = 2 * j + s;
+                P->zc[0][l] = U->zc[0]; P->zc[1][l] = U->zc[1]; P->pc[l] = U->pc[0];
+                P->k[l] = U->k; P->c[l] = U->c; P->FS[l] = U->FS[s]; P->dS[l] = U->dS[s];
+            }
+        }
+    }
+}
+
+/* the groups and plans of model.c (see Vehicle) */
+static void build_groups(Vehicle *v)
+{
+    v->nlgrp = (v->nlunit + VEH_GU - 1) / VEH_GU;
+    build_tpairs(v);
+    v->ntgrp = v->ntpair ? 0 : (v->ntunit + VEH_GU - 1) / VEH_GU;
+    for (int g = 0; g < v->nlgrp; g++) fill_group(&v->lg[g], v->lu + VEH_GU * g, v->nlunit - VEH_GU * g);
+    for (int g = 0; g < v->ntgrp; g++) fill_group(&v->tg[g], v->tu + VEH_GU * g, v->ntunit - VEH_GU * g);
+    v->vzslot = 2 * (v->nlgrp + v->ntgrp) * VEH_GU + VEH_GU * v->ntpair;
+    for (int j = 0; j < v->gstart[v->ndof]; j++) v->vslot[j] = group_slot(v, v->gslot[j]);
+    v->ndgrp = 0;
+    if (v->gw) {
+        for (int i = 0; i < v->ndof; i++)
+            for (int j = 0; j < 4; j++) v->vpslot[i][j] = group_slot(v, v->gpslot[i][j]);
+        if (v->ndof >= VEH_GU) v->ndgrp = (v->ndof + VEH_GU - 1) / VEH_GU;
+    }
+    v->vd2 = -1;
+    if (v->ndgrp && v->ndof % VEH_GU == 2) {
+        v->ndgrp--;
+        v->vd2 = v->ndof - 2;
+        for (int j = 0; j < 4; j++)
+            for (int l = 0; l < 2; l++) {
+                v->vd2slot[j][l] = v->vpslot[v->vd2 + l][j];
+                v->vd2coef[j][l] = v->gpcoef[v->vd2 + l][j];
+            }
+    }
+    for (int g = 0; g < v->ndgrp; g++) {
+        v->vd[g] = VEH_GU * g < v->ndof - VEH_GU ? VEH_GU * g : v->ndof - VEH_GU;
+        for (int j = 0; j < 4; j++)
+            for (int l = 0; l < VEH_GU; l++) {
+                v->vdslot[g][j][l] = v->vpslot[v->vd[g] + l][j];
+                v->vdcoef[g][j][l] = v->gpcoef[v->vd[g] + l][j];
+            }
+        /* two padding slots in a row: the zeros' first two */
+        for (int j = 0; j < 4; j++)
+            for (int l = 0; l < VEH_GU; l += 2)
+                if (v->vdslot[g][j][l] == v->vzslot && v->vdslot[g][j][l + 1] == v->vzslot)
+                    v->vdslot[g][j][l + 1] = v->vzslot + 1;
+    }
+    /* the paired groups with two terms first, then the other paired ones
+     * (the order of the groups is free: each writes its own DOFs) */
+    v->npgrp = v->np2grp = 0;
+    for (int pass = 0; pass < 2; pass++)
+    for (int g = v->npgrp; g < v->ndgrp; g++) {
+        int all = 1;
+        for (int j = 0; j < v->gw; j++) all &= paired(v, g, j);
+        for (int j = 2; j < v->gw && pass == 0; j++)
+            for (int l = 0; l < VEH_GU; l++) all &= v->vdslot[g][j][l] >= v->vzslot;
+        if (!all) continue;
+        int d = v->vd[g], s[4][VEH_GU];
+        double c[4][VEH_GU];
+        memcpy(s, v->vdslot[g], sizeof s);
+        memcpy(c, v->vdcoef[g], sizeof c);
+        int p = v->npgrp++;
+        v->vd[g] = v->vd[p];
+        memcpy(v->vdslot[g], v->vdslot[p], sizeof s);
+        memcpy(v->vdcoef[g], v->vdcoef[p], sizeof c);
+        v->vd[p] = d;
+        memcpy(v->vdslot[p], s, sizeof s);
+        memcpy(v->vdcoef[p], c, sizeof c);
+        if (pass == 0) v->np2grp = v->npgrp;
+    }
+    /* the tyre groups' own row: Fa, Fb of tyre group g at vectors 2g, 2g + 1
+     * (the pairs of pairs: element order) */
+    const int tl = 2 * VEH_GU * v->nlgrp;
+    for (int u = 0; u < v->ntunit; u++) {
+        const VehUnit *U = &v->tu[u];
+        v->vft[U->e] = v->ntpair ? U->e : group_lane(v, v->nlunit + u, 0) - tl;
+        if (U->pair) v->vft[U->e + 1] = v->ntpair ? U->e + 1 : group_lane(v, v->nlunit + u, 1) - tl;
+    }
+    int dl[VEH_MAXLINK];
+    for (int u = 0; u < v->nlunit; u++) {
+        dl[v->lu[u].e] = group_lane(v, u, 0);
+        if (v->lu[u].pair) dl[v->lu[u].e + 1] = group_lane(v, u, 1);
+    }
+    for (int k = 0; k < v->nsusp; k++) v->vdl[k] = dl[v->susp_link[k]];
+    /* then model.c keeps Delta in element order and copies D from it */
+    v->vdrun = v->nsusp >= VEH_GU;
+    for (int u = 0; u < v->nlunit; u++) v->vdrun &= v->lu[u].pair && v->lu[u].e == 2 * u;
+    for (int k = 0; k < v->nsusp; k++) v->vdrun &= v->susp_link[k] == k;
+}
+
 Vehicle *vehicle_new(const VehDesc *src, char *err, size_t errlen)
 {
     if (src->nbody > VEH_MAXBODY || src->nlink > VEH_MAXLINK || src->ntyre > VEH_MAXTYRE || src->nbody < 0
@@ -410,6 +570,7 @@ Vehicle *vehicle_new(const VehDesc *src, char *err, size_t errlen)
     v->tplain = 1;
     for (int t = 0; t < v->ntyre; t++) if (v->tL[t] != 0.0) v->tplain = 0;
     build_gather(v);
+    build_groups(v);
     return v;
 }
 

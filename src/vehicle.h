@@ -72,6 +72,33 @@ typedef struct VehUnit {
     double FS[2], dS[2];                /* tyres: static load and compression of e, e + 1 */
 } VehUnit;
 
+/* four units in one group, for model.c's right-hand side, which computes
+ * a group's four units in the four lanes of a vector: VehUnit's numbers
+ * as structure of arrays ([term][unit]).  The units past the last of a
+ * kind pad the last group with index 0, coefficients and rates 0, no stop
+ * (fd INFINITY), so they compute values that reach nothing. */
+enum { VEH_GU = 4 };
+typedef struct VehGroup {
+    double zc[4][VEH_GU], pc[2][VEH_GU];
+    double k[VEH_GU], c[VEH_GU];
+    double fr[VEH_GU], inv_vmu[VEH_GU], kbs[VEH_GU], fd[VEH_GU];   /* links */
+    double FS[2][VEH_GU], dS[2][VEH_GU];                           /* tyres */
+    long long pairm[VEH_GU];            /* all bits set for a pair, 0 for a single (or padding) */
+    int zd[4][VEH_GU], pd[2][VEH_GU];
+    int e[VEH_GU];                      /* first element (tyres: where the road is read) */
+    int fric, pair, allpair;            /* some unit has friction; some is a pair; all are */
+    int fric01;                         /* the units with friction are among units 0 and 1 */
+} VehGroup;
+
+/* two tyre pairs in one vector, for model.c when every tyre unit is a pair
+ * and unit u holds elements 2u and 2u + 1: one element in each lane (2u,
+ * 2u + 1, 2u + 2, 2u + 3), its unit's numbers; padding as in VehGroup */
+typedef struct VehTPair {
+    double zc[2][VEH_GU], pc[VEH_GU];
+    double k[VEH_GU], c[VEH_GU], FS[VEH_GU], dS[VEH_GU];
+    int zd[2][2], pd[2];                /* the two units' terms */
+} VehTPair;
+
 typedef struct Vehicle {
     int refs;
     VehDesc desc;                       /* as given, names resolved: tracks, axles, link names */
@@ -121,6 +148,38 @@ typedef struct Vehicle {
     int gw, zslot;
     int gpslot[VEH_MAXDOF][4];
     double gpcoef[VEH_MAXDOF][4];
+
+    /* the same units in groups of VEH_GU for model.c (lanes.c keeps to lu
+     * and tu).  Its SR holds S and R of each unit (slots 2u, 2u + 1 of its
+     * kind), the link groups' units, then the tyres' (from slot 2 VEH_GU
+     * nlgrp), then four zeros: the gather's slots renumbered for it (vslot
+     * for gslot, vzslot for zslot, vpslot for gpslot), and the padded
+     * gather as groups of four DOFs, dof vd[g] .. vd[g] + 3 (the last group
+     * ends at ndof and may overlap the one before; none when gw is 0 or
+     * ndof < 4; see vd2), [term][dof].  The first npgrp groups read every term in
+     * two runs of two slots, vdslot[g][j][0] and [2] and the slots after
+     * them (the DOFs of axles and their units in a row often do), and of
+     * those the first np2grp have padding only past their first two terms */
+    int nlgrp, ntgrp;
+    VehGroup lg[VEH_MAXLINK / VEH_GU], tg[VEH_MAXTYRE / VEH_GU];
+    /* the tyres in pairs of pairs instead of tyre groups (ntgrp 0), when
+     * they allow: ntpair vectors, their S, R in unit order (2u, 2u + 1) */
+    int ntpair, tz1;                    /* tz1: the DOF of every second Z term, when one (else -1) */
+    VehTPair tp[VEH_MAXTYRE / VEH_GU];
+    int vslot[6 * VEH_MAXLINK + 3 * VEH_MAXTYRE], vzslot, vpslot[VEH_MAXDOF][4];
+    int ndgrp, np2grp, npgrp, vd[VEH_MAXDOF / VEH_GU];
+    int vdslot[VEH_MAXDOF / VEH_GU][4][VEH_GU];
+    double vdcoef[VEH_MAXDOF / VEH_GU][4][VEH_GU];
+    /* when ndof % 4 is 2, its last two DOFs vd2, vd2 + 1 as a half group
+     * (-1: none) */
+    int vd2, vd2slot[4][2];
+    double vd2coef[4][2];
+    /* where model.c finds tyre t's force (FT) and suspension link k's
+     * compression (D): in its row of vectors Fa, Fb per tyre group (or the
+     * forces in element order, from the pairs of pairs), and Delta_a,
+     * Delta_b per link group */
+    int vft[VEH_MAXTYRE], vdl[VEH_MAXLINK];
+    int vdrun;                          /* 1: D is links 0 .. nsusp - 1 (>= 4), every unit a pair in element order */
 
     int naxle;
     double axle_FS[VEH_MAXTYRE];        /* static axle loads, N */

@@ -1,0 +1,119 @@
+/* vmath.h — four doubles in one vector (GCC vector extensions) and the
+ * vector forms of model.c's exp_neg and tanh_fast, for the two right-hand
+ * sides that compute four things at once: the lanes (lanes.c, four runs)
+ * and the one-run code (model.c, four units of one run).  A vector lane
+ * performs the scalar code's operations in the same order, and a branch
+ * becomes both arms and a per-lane select (sel), so each lane rounds as
+ * the scalar code does, to the last bit.  Plain C, no Lua. */
+#ifndef VRSH_VMATH_H
+#define VRSH_VMATH_H
+#include <float.h>
+#include <string.h>
+
+/* the scalar code must round as the vectors do: in double, not wider */
+#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+#error "vmath.h needs FLT_EVAL_METHOD 0 (SSE2 arithmetic), or a vector lane would not reproduce the scalar results"
+#endif
+
+enum { VW = 4 };   /* doubles per vector */
+typedef double vlane __attribute__((vector_size(VW * sizeof(double))));
+typedef long long vlane_mask __attribute__((vector_size(VW * sizeof(double))));   /* 0 or all bits */
+typedef vlane_mask vmask;
+typedef unsigned long long vbits __attribute__((vector_size(VW * sizeof(double))));
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
+/* the AVX2 build for CPUs that have it, the baseline (SSE2) otherwise:
+ * chosen once at load time (ifunc), never -march=native */
+#define VMATH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VMATH_CLONES
+#endif
+#define VMATH_INLINE static inline __attribute__((always_inline))
+
+/* GCC notes that passing a vector by value changed its ABI in GCC 4.6;
+ * these helpers are always inlined, so no call crosses that ABI */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+VMATH_INLINE vlane sel(vmask m, vlane a, vlane b)
+{
+    return (vlane)(((vbits)m & (vbits)a) | (~(vbits)m & (vbits)b));
+}
+
+VMATH_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
+
+/* four doubles from memory that need not be aligned, and back */
+VMATH_INLINE vlane vload(const double *p)
+{
+    vlane x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
+
+#define VMATH_4(x) { x, x, x, x }
+
+/* model.c's exp_neg and tanh_fast's constants, as whole vectors in memory:
+ * read through a pointer the compiler cannot see through, they stay
+ * operands in memory instead of being built or broadcast into registers
+ * one by one (and kept there, or spilt, across the code around them) */
+VMATH_INLINE const vlane *tanh_consts(void)
+{
+    static const vlane C[] = {
+        VMATH_4(1.4426950408889634), VMATH_4(0x1.8p52), VMATH_4(0x1.62e42fee00000p-1), VMATH_4(0x1.a39ef35793c76p-33),
+        VMATH_4(1.0), VMATH_4(0.5), VMATH_4(1.0 / 6.0), VMATH_4(1.0 / 24.0), VMATH_4(1.0 / 120.0),
+        VMATH_4(1.0 / 720.0), VMATH_4(1.0 / 5040.0), VMATH_4(1.0 / 40320.0), VMATH_4(1.0 / 362880.0),
+        VMATH_4(1.0 / 3628800.0), VMATH_4(1.0 / 39916800.0), VMATH_4(1.0 / 479001600.0), VMATH_4(1.0 / 6227020800.0),
+        VMATH_4(-2.0), VMATH_4(-40.0)
+    };
+    const vlane *c = C;
+    __asm__("" : "+r"(c));
+    return c;
+}
+
+/* the bit patterns: the sign, all but the sign, and what turns the
+ * shifted sum's low bits k into the biased exponent k + 1023 (modulo 2^64) */
+VMATH_INLINE const vbits *tanh_bits(void)
+{
+    static const vbits B[] = {
+        VMATH_4(0x8000000000000000ULL), VMATH_4(0x7fffffffffffffffULL), VMATH_4(1023 - 0x4338000000000000ULL)
+    };
+    const vbits *b = B;
+    __asm__("" : "+r"(b));
+    return b;
+}
+
+/* model.c's exp_neg, lane by lane */
+VMATH_INLINE vlane exp_neg_v(vlane y)
+{
+    const vlane *C = tanh_consts();
+    const vlane inv_ln2 = C[0], shift = C[1], ln2_hi = C[2], ln2_lo = C[3];
+    vlane ks = y * inv_ln2 + shift;
+    vlane kf = ks - shift;
+    vlane r = (y - kf * ln2_hi) - kf * ln2_lo;
+    vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+    vlane p01 = C[4] + r, p23 = C[5] + r * C[6], p45 = C[7] + r * C[8];
+    vlane p67 = C[9] + r * C[10], p89 = C[11] + r * C[12];
+    vlane pab = C[13] + r * C[14], pcd = C[15] + r * C[16];
+    vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
+    vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
+    vlane p = p07 + r8 * p8d;
+    vlane two = (vlane)(((vbits)ks + tanh_bits()[2]) << 52);
+    return p * two;
+}
+
+/* model.c's tanh_fast, lane by lane */
+VMATH_INLINE vlane tanh_v(vlane x)
+{
+    const vlane *C = tanh_consts();
+    const vbits *B = tanh_bits();
+    vlane a = (vlane)((vbits)x & B[1]);
+    vlane y = C[17] * a;
+    y = sel((vmask)(y < C[18]), C[18], y);
+    vlane e = exp_neg_v(y);
+    vlane t = (C[4] - e) / (C[4] + e);
+    return (vlane)(((vbits)t & B[1]) | ((vbits)x & B[0]));
+}
+
+#pragma GCC diagnostic pop
+#endif
