@@ -49,6 +49,10 @@ static Vehicle *paper(int variant, char *err, size_t errlen)
     }
     for (int b = 0; b < d->nbody; b++) d->body[b].mass *= 1.0 + 0.03 * variant;
     for (int i = 0; i < d->ntyre; i++) d->tyre[i].k *= 1.0 - 0.02 * variant;
+    /* variant 4: the same rows, but the tandem's two axles counted as one
+     * (4 axles): it shares the lanes, not the lanes' statistics plan */
+    if (variant == 4)
+        for (int i = 0; i < d->ntyre; i++) d->tyre[i].axle = i / 2 < 2 ? i / 2 + 1 : i / 2;
     Vehicle *v = vehicle_new(d, err, errlen);
     free(d);
     return v;
@@ -237,11 +241,14 @@ TEST(pool_gives_every_job_sim_runs_result_bit_for_bit)
 {
     char err[300];
     Vehicle *veh[5] = { paper(0, err, sizeof err), paper(2, err, sizeof err), beam(6, 0, err, sizeof err),
-                        paper(3, err, sizeof err), beam(6, 2, err, sizeof err) };
+                        paper(4, err, sizeof err), beam(6, 2, err, sizeof err) };
     Road *road[3];
     for (int k = 0; k < 3; k++) road[k] = random_road(0.02 + 0.01 * k, err, sizeof err);
     for (int k = 0; k < 5; k++) CHECK(veh[k], "%s", err);
     if (!veh[0] || !veh[1] || !veh[2] || !veh[3] || !veh[4]) return;
+    /* the regrouped axles share the paper truck's lanes with other statistics */
+    CHECK(lanes_compatible(veh[0], veh[3]) && veh[3]->naxle == 4 && veh[0]->naxle == 5, "variant 4: %d axles",
+          veh[3]->naxle);
     double y0[VEH_MAXSTATE] = { 0 };
     for (int i = 0; i < veh[9 % 5]->nstate; i++) y0[i] = 0.002 * (i % 3) - 0.001;
     SimJob ref[NJOB], job[NJOB];
