@@ -6,6 +6,7 @@
  * one between grid points is reached by a separate partial RK4 step from the
  * last grid point, which leaves the trajectory itself unchanged. */
 #include "sim_run.h"
+#include "vmath.h"
 #include "stability.h"
 #include "interrupt.h"
 #include <math.h>
@@ -203,6 +204,30 @@ int sim_stepped(SimRun *s, long steps, double t, const double *y)
     return SIM_OK;
 }
 
+/* RK4's combinations, element by element, four at a time in a vector (the
+ * same operation on each element as one at a time, so the same values; the
+ * AVX2 clone where the CPU has it): out = y + a k, and the final weighted sum */
+VMATH_INLINE vlane ld(const double *p) { vlane v; memcpy(&v, p, sizeof v); return v; }
+VMATH_INLINE void st(double *p, vlane v) { memcpy(p, &v, sizeof v); }
+
+VMATH_CLONES static void rk4_stage(int N, double a, const double *restrict y, const double *restrict k,
+                                   double *restrict out)
+{
+    int i = 0;
+    for (; i + VW <= N; i += VW) st(out + i, ld(y + i) + a * ld(k + i));
+    for (; i < N; i++) out[i] = y[i] + a * k[i];
+}
+
+VMATH_CLONES static void rk4_sum(int N, double h6, const double *restrict y, const double *restrict k1,
+                                 const double *restrict k2, const double *restrict k3, const double *restrict k4,
+                                 double *restrict out)
+{
+    int i = 0;
+    for (; i + VW <= N; i += VW)
+        st(out + i, ld(y + i) + h6 * (ld(k1 + i) + 2.0 * (ld(k2 + i) + ld(k3 + i)) + ld(k4 + i)));
+    for (; i < N; i++) out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+}
+
 /* one classic RK4 step of length h from y with k1 = f(t, y) given;
  * mid and end: the road at t + h/2 and t + h (the two midpoint stages share
  * one road evaluation, and the last stage's is the next step's first) */
@@ -213,19 +238,13 @@ static void rk4_step_road(SimRun *s, double h, const double *y, const double *k1
     double yt[VEH_MAXSTATE], k2[VEH_MAXSTATE], k3[VEH_MAXSTATE], k4[VEH_MAXSTATE];
     if (N <= 0 || N > VEH_MAXSTATE) return;     /* never: a vehicle has 2..VEH_MAXSTATE states */
     const Model *m = &s->m;
-    double h2 = 0.5 * h;
-    /* N is even (positions and rates): two at a time, no remainder loop */
-    for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h2 * k1[i]; yt[i + 1] = y[i + 1] + h2 * k1[i + 1]; }
+    rk4_stage(N, 0.5 * h, y, k1, yt);
     model_rhs_road(m, mid, yt, k2, NULL, NULL);
-    for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h2 * k2[i]; yt[i + 1] = y[i + 1] + h2 * k2[i + 1]; }
+    rk4_stage(N, 0.5 * h, y, k2, yt);
     model_rhs_road(m, mid, yt, k3, NULL, NULL);
-    for (int i = 0; i < N; i += 2) { yt[i] = y[i] + h * k3[i]; yt[i + 1] = y[i + 1] + h * k3[i + 1]; }
+    rk4_stage(N, h, y, k3, yt);
     model_rhs_road(m, end, yt, k4, NULL, NULL);
-    double h6 = h / 6.0;
-    for (int i = 0; i < N; i += 2) {
-        out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        out[i + 1] = y[i + 1] + h6 * (k1[i + 1] + 2.0 * (k2[i + 1] + k3[i + 1]) + k4[i + 1]);
-    }
+    rk4_sum(N, h / 6.0, y, k1, k2, k3, k4, out);
     s->res->nrhs += 3;
 }
 
