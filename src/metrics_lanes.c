@@ -1,8 +1,22 @@
 /* metrics_lanes.c — the statistics of the runs in lanes (metrics_lanes.h):
  * metrics_add's operations, lane by lane, on vectors of one value per lane.
  * A lane that does not sample this step is masked: its sums, extremes and
- * counts are selected unchanged, its histogram is not touched. */
+ * counts are selected unchanged, its histogram is not touched.
+ *
+ * The histogram: a sample's bins (below METRICS_HROW, so uint16_t) are
+ * buffered, one store of the four lanes' bins per channel, and counted into
+ * the runs' rows when ML_HBUF samples are buffered or a lane is detached,
+ * channel by channel.  Counted at once, every sample moves a channel's bin
+ * by up to ~40 bins (1 ms samples), so nearly every increment met a line of
+ * one of the 4 x 15 rows (48 KB each, paper truck) that L1 had lost (perf:
+ * 14-16 % of a batch, 13-15 % faster without the increments).  One
+ * channel's ML_HBUF bins at a time stay on the lines of the range the
+ * force covers in that time (paper truck batch: 7-8 % faster than counted
+ * at once).  The counts are integers, so the order does not change them:
+ * the histogram is the one metrics_add makes, spare bin (the samples
+ * counted apart) included. */
 #include "metrics_lanes.h"
+#include <stdlib.h>
 #include <string.h>
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
@@ -29,6 +43,7 @@ static int worth(void)
 }
 
 typedef int vlane_int __attribute__((vector_size(LANES * sizeof(int))));
+typedef uint16_t vlane_u16 __attribute__((vector_size(LANES * sizeof(uint16_t))));
 
 /* m ? a : b lane by lane (a macro: a function passing vectors by value
  * would draw GCC's note on the AVX calling convention) */
@@ -48,6 +63,47 @@ void metrics_lanes_init(MetricsLanes *ml)
     memset(ml, 0, sizeof *ml);
 }
 
+void metrics_lanes_free(MetricsLanes *ml)
+{
+    free(ml->hbuf);
+    ml->hbuf = NULL;
+    ml->hcap = 0;
+}
+
+/* count the buffered bins of every attached lane into its run's
+ * histogram, channel by channel (the lanes' four rows at a time; plain
+ * code: no vector in it; out of line, once in ML_HBUF samples, so that
+ * metrics_lanes_add stays small); the buffer is empty */
+static __attribute__((noinline)) void hflush(MetricsLanes *ml)
+{
+    const int n = ml->hfill, nc = ml->nchan;
+    const uint16_t *b = ml->hbuf;
+    if (!ml->hpart) {
+        /* every sample of every lane (all four attached): no ML_HNONE */
+        uint32_t *r0 = ml->m[0]->hist, *r1 = ml->m[1]->hist, *r2 = ml->m[2]->hist, *r3 = ml->m[3]->hist;
+        for (int c = 0; c < nc; c++, b += ML_HSTRIDE) {
+            for (int i = 0; i < n; i++) {
+                r0[b[i * LANES]]++;
+                r1[b[i * LANES + 1]]++;
+                r2[b[i * LANES + 2]]++;
+                r3[b[i * LANES + 3]]++;
+            }
+            r0 += METRICS_HROW; r1 += METRICS_HROW; r2 += METRICS_HROW; r3 += METRICS_HROW;
+        }
+    } else {
+        for (int l = 0; l < LANES; l++) {
+            if (!ml->m[l]) continue;
+            const uint16_t *bl = b + l;
+            uint32_t *row = ml->m[l]->hist;
+            for (int c = 0; c < nc; c++, bl += ML_HSTRIDE, row += METRICS_HROW)
+                for (int i = 0; i < n; i++)
+                    if (bl[i * LANES] != ML_HNONE) row[bl[i * LANES]]++;
+        }
+    }
+    ml->hfill = 0;
+    ml->hpart = 0;
+}
+
 /* m's channels and axles are the lanes' */
 static int fits(const MetricsLanes *ml, const Metrics *m)
 {
@@ -62,6 +118,21 @@ int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m)
 {
     if (!worth()) return -1;
     if (ml->nlane == 0) {
+        /* the buffer for this layout's channels, kept for the next (every
+         * lane empty: the buffer is, since the last detach counted it) */
+        size_t need = (size_t)m->nchan * ML_HSTRIDE;
+        if (ml->hcap < need) {
+            void *p;
+            free(ml->hbuf);
+            ml->hbuf = NULL;
+            ml->hcap = 0;
+            if (posix_memalign(&p, 64, need * sizeof *ml->hbuf) != 0) return -1;
+            ml->hbuf = p;
+            ml->hcap = need;
+        }
+        ml->nchan = m->nchan;
+        ml->hfill = 0;
+        ml->hpart = 0;
         ml->ntyre = m->ntyre;
         ml->naxle = m->naxle;
         ml->nsusp = m->nsusp;
@@ -95,6 +166,10 @@ void metrics_lanes_detach(MetricsLanes *ml, int l)
 {
     Metrics *m = ml->m[l];
     if (!m) return;
+    /* every lane's bins: the lanes' entries are side by side, so the next
+     * run in lane l starts on an empty buffer, and lane l's entries stay
+     * ML_HNONE until it is attached again */
+    if (ml->hfill) hflush(ml);
     for (int c = 0; c < m->nchan; c++) {
         m->sumsq[c] = ml->sumsq[c][l];
         m->min[c] = ml->min[c][l];
@@ -118,17 +193,13 @@ ML_TARGET static inline __attribute__((always_inline)) void add(MetricsLanes *ml
     const vlane nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
     const int nt = ml->ntyre, nc = nt + ml->naxle;
     if (full) act = ~(vlane_mask){ 0 };
-    uint32_t *hist[LANES];
-    int on[LANES];
-    for (int l = 0; l < LANES; l++) {
-        on[l] = act[l] != 0;
-        hist[l] = on[l] ? ml->m[l]->hist : NULL;
-        if (on[l]) ml->m[l]->n++;
-    }
-    /* the row of channel c and the bin in it, as one index (below 2^31) */
-    vlane_int off = { 0, 0, 0, 0 };
-    const vlane_int hrow = { METRICS_HROW, METRICS_HROW, METRICS_HROW, METRICS_HROW };
-    for (int c = 0; c < nc; c++, off += hrow) {
+    /* channel 0's next entry in the buffer; a lane not sampling adds ML_HNONE */
+    uint16_t *hb = ml->hbuf + (size_t)ml->hfill * LANES;
+    const vlane_int none = { ML_HNONE, ML_HNONE, ML_HNONE, ML_HNONE }, act32 = __builtin_convertvector(act, vlane_int);
+    if (!full) ml->hpart = 1;
+    for (int l = 0; l < LANES; l++)
+        if (act[l]) ml->m[l]->n++;
+    for (int c = 0; c < nc; c++) {
         vlane f;
         if (c < nt) f = FT[c];
         else {
@@ -150,12 +221,14 @@ ML_TARGET static inline __attribute__((always_inline)) void add(MetricsLanes *ml
         ml->zeros[c] -= zero & act;
         ml->over[c] -= ~below & ~zero & act;
         /* a binned lane's bin from its in-range u; a sample counted apart
-         * goes to the row's spare bin */
-        vlane_int ix = __builtin_convertvector(sel(bin, u, nb), vlane_int) + off;
-#pragma GCC unroll 4
-        for (int l = 0; l < LANES; l++)
-            if (full || on[l]) hist[l][(uint32_t)ix[l]]++;
+         * goes to the row's spare bin; buffered, counted by hflush */
+        vlane_int ix = __builtin_convertvector(sel(bin, u, nb), vlane_int);
+        if (!full) ix = (ix & act32) | (none & ~act32);
+        /* the four lanes' bins in one store of four uint16_t (< 2^16: exact) */
+        vlane_u16 ix16 = __builtin_convertvector(ix, vlane_u16);
+        memcpy(hb + (size_t)c * ML_HSTRIDE, &ix16, sizeof ix16);
     }
+    if (++ml->hfill == ML_HBUF) hflush(ml);
     for (int k = 0; k < ml->nsusp; k++) {
         vlane d = D[k];
         ml->bump[k] -= (vlane_mask)(d > ml->fd[k]) & act;

@@ -4,7 +4,14 @@
  * in place.  Each lane performs metrics_add's operations on its own values
  * in the same order, so a run's statistics, folded back into its Metrics
  * when it leaves the lane, are the ones metrics_add would have made, bit
- * for bit (tests/c/test_lanes.c).  Plain C, no Lua. */
+ * for bit (tests/c/test_lanes.c).  The histogram's counts are the one
+ * exception to "in the same order": the lanes' bins of each channel are
+ * buffered and counted into the runs' histograms when the buffer is full or
+ * a lane is detached (integer counts, so a histogram is the same in any
+ * order; it stays in L1 that way, metrics_lanes.c).  A run's Metrics is
+ * therefore complete only once detached: nothing may read it while it is
+ * attached (sim_pool.c detaches a run before sim.c reads or feeds it).
+ * Plain C, no Lua. */
 #ifndef VRSH_METRICS_LANES_H
 #define VRSH_METRICS_LANES_H
 #include "lanes.h"
@@ -23,15 +30,38 @@ typedef struct MetricsLanes {
     vlane_mask zeros[2 * VEH_MAXTYRE], over[2 * VEH_MAXTYRE];   /* counts, as the masks' -1 add up */
     vlane fd[VEH_MAXLINK], dmax[VEH_MAXLINK];
     vlane_mask bump[VEH_MAXLINK];
+    /* the histogram's bins not yet counted: hfill samples, channel c's
+     * at hbuf[c * ML_HSTRIDE ...], each sample's LANES entries side by
+     * side (lane l's bin, or ML_HNONE when lane l did not sample); hpart:
+     * some of them have ML_HNONE (0: every lane sampled every time); hcap:
+     * hbuf's size, in entries, kept from one attached layout to the next */
+    int nchan, hfill, hpart;
+    uint16_t *hbuf;
+    size_t hcap;
 } MetricsLanes;
 
-/* every lane empty */
+/* the samples buffered before they are counted into the histograms:
+ * enough that a channel's walk revisits the lines it brought into L1, few
+ * enough that the buffer (8 bytes a channel and sample) stays in L2 (256,
+ * 1024 and 2048 time alike for the paper truck) */
+#define ML_HBUF 512
+/* a channel's buffer plus one cache line, so that the channels' write
+ * positions do not fall into the same few sets of L1 */
+#define ML_HSTRIDE ((ML_HBUF + 8) * LANES)
+/* the entry of a lane that did not sample (no bin: bins are < METRICS_HROW) */
+#define ML_HNONE 0xffff
+
+/* every lane empty, no buffer yet: once, before the first attach */
 void metrics_lanes_init(MetricsLanes *ml);
+/* the buffer's memory (every lane empty) */
+void metrics_lanes_free(MetricsLanes *ml);
 /* Put m's statistics into lane l (empty): 0, or -1 when its channels or
- * axles do not match the other lanes', or the CPU has no AVX2 (m is then
- * fed one at a time, with metrics_add). */
+ * axles do not match the other lanes', the CPU has no AVX2 or there is no
+ * memory for the histogram's buffer (m is then fed one at a time, with
+ * metrics_add).  Until detached, m's histogram lacks the buffered samples. */
 int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m);
-/* Fold lane l's statistics back into its Metrics; the lane is empty. */
+/* Fold lane l's statistics back into its Metrics, the buffered bins
+ * counted; the lane is empty. */
 void metrics_lanes_detach(MetricsLanes *ml, int l);
 /* metrics_add for every attached lane whose bit is set in mask, FT[k][l]
  * the tyre forces and D[k][l] the compressions of lane l. */

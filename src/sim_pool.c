@@ -189,8 +189,8 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
     LaneRoad *now = &w->road[0], *end = &w->road[1];
     w->y = w->ybuf[0];
     w->yn = w->ybuf[1];
+    /* w->ml: every lane empty since the last class (lane_end detaches) */
     for (int l = 0; l < LANES; l++) { w->slot[l].job = NONE; w->slot[l].attached = 0; }
-    metrics_lanes_init(&w->ml);
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
     memset(now, 0, sizeof *now);
     memset(end, 0, sizeof *end);
@@ -283,6 +283,9 @@ static int worker(void *ctx, size_t k)
     SimPool *p = ctx;
     Lanes *w = NULL;
     if (p->lanes > 1 && posix_memalign((void **)&w, 64, sizeof *w) != 0) w = NULL;
+    /* the lanes' statistics once per worker: their histogram buffers
+     * (metrics_lanes.h) serve every class of the same or fewer channels */
+    if (w) metrics_lanes_init(&w->ml);
     for (;;) {
         size_t c = NONE, i = take(p, &c);
         if (i == NONE) break;
@@ -292,6 +295,7 @@ static int worker(void *ctx, size_t k)
         run_lanes(p, w, c, i);
         lanemodel_free(&w->lm);
     }
+    if (w) metrics_lanes_free(&w->ml);
     free(w);
     return 0;
 }
