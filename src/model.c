@@ -106,6 +106,20 @@ VMATH_INLINE void tyre_pairs(const VehTPair *P, const double *q, const double *w
     vstore(ST + VEH_GU * h, plus_minus(__builtin_shuffle(T, first), __builtin_shuffle(T, second)));
 }
 
+/* a group's sums and differences of its units' a and b forces: a + b and
+ * a - b in the lanes whose unit is a pair, a and a in the others */
+VMATH_INLINE void pair_sr(const VehGroup *G, const vlane *a, const vlane *b, vlane *S, vlane *R)
+{
+    *S = *a + *b;
+    *R = *a - *b;
+    if (!G->allpair) {
+        vmask pm;
+        memcpy(&pm, G->pairm, sizeof pm);
+        *S = sel(pm, *S, *a);
+        *R = sel(pm, *R, *a);
+    }
+}
+
 /* four units' S and R at SR[2u], SR[2u + 1] */
 VMATH_INLINE void store_sr(double *sr, vlane S, vlane R)
 {
@@ -230,14 +244,7 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         }
         if (G->pair) {
             vlane Fb = link_force(G, db, ddb, thb);
-            S = Fa + Fb;
-            R = Fa - Fb;
-            if (!G->allpair) {
-                vmask pm;
-                memcpy(&pm, G->pairm, sizeof pm);
-                S = sel(pm, S, Fa);
-                R = sel(pm, R, Fa);
-            }
+            pair_sr(G, &Fa, &Fb, &S, &R);
         }
         store_sr(SR + 2 * VEH_GU * g, S, R);
     }
@@ -257,14 +264,7 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
             vlane Fb = tyre_force(G, 1, gather(in->r + 1, e) - (z - p), gather(in->rd + 1, e) - (zd - pd));
             vlane Tb = Fb - vload(G->FS[1]);
             vstore(FV + 2 * VEH_GU * g + VEH_GU, Fb);
-            S = Ta + Tb;
-            R = Ta - Tb;
-            if (!G->allpair) {
-                vmask pm;
-                memcpy(&pm, G->pairm, sizeof pm);
-                S = sel(pm, S, Ta);
-                R = sel(pm, R, Ta);
-            }
+            pair_sr(G, &Ta, &Tb, &S, &R);
         }
         store_sr(ST + 2 * VEH_GU * g, S, R);
     }
