@@ -137,47 +137,52 @@ static int progress(const SimRun *s, double t)
     return SIM_EINTR;
 }
 
-/* 1 when every y[i] (i < n) is within the blow-up limit, |y| <= SIM_BLOWUP
- * (NaN fails): on x86-64 four (AVX2) or two (SSE2) at a time, without a
- * branch per coordinate (callgrind: 290 instructions a step for the paper truck
- * before, 3% of a run) */
+/* sim_blown (sim_run.h): four (AVX2) or two (SSE2) coordinates at a time,
+ * without a branch per coordinate (callgrind: a branch per coordinate cost
+ * 290 instructions a step for one paper truck, and GCC's compare of whole
+ * vectors on the SSE2 baseline one scalar compare and select per element,
+ * 2300 a step for four in lanes) */
+#define BLOWN_TAIL(y, i, n, bad) \
+    for (; (i) < (n); (i)++) if (!(fabs((y)[i]) <= SIM_BLOWUP)) (bad) |= 1 << ((i) & 3)
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
 #define SIM_AVX2 1
-/* four at a time with AVX2 */
-__attribute__((target("avx2"))) static int within_avx2(const double *y, int n)
+__attribute__((target("avx2"))) static int blown_avx2(const double *y, size_t n)
 {
     typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
     typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));
     v4m ok = ~(v4m){ 0 };
-    int i = 0;
+    size_t i = 0;
     for (; i + 4 <= n; i += 4) {
         v4d a;
         memcpy(&a, y + i, sizeof a);
         ok &= (v4m)(a >= -SIM_BLOWUP) & (v4m)(a <= SIM_BLOWUP);
     }
-    int good = (ok[0] & ok[1] & ok[2] & ok[3]) != 0;
-    for (; i < n; i++) good &= fabs(y[i]) <= SIM_BLOWUP;
-    return good;
+    int bad = 0;
+    for (int l = 0; l < 4; l++) bad |= (ok[l] == 0) << l;
+    BLOWN_TAIL(y, i, n, bad);
+    return bad;
 }
 #endif
 
-static int within(const double *y, int n)
+int sim_blown(const double *y, size_t n)
 {
-    int i = 0, good = 1;
 #ifdef SIM_AVX2
-    if (__builtin_cpu_supports("avx2")) return within_avx2(y, n);
+    if (__builtin_cpu_supports("avx2")) return blown_avx2(y, n);
 #endif
+    size_t i = 0;
+    int bad = 0;
 #ifdef __SSE2__
     const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
-    __m128d ok = _mm_cmpeq_pd(lo, lo);
-    for (; i + 2 <= n; i += 2) {
-        __m128d a = _mm_loadu_pd(y + i);
-        ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
+    __m128d ok0 = _mm_cmpeq_pd(lo, lo), ok1 = ok0;     /* positions 0, 1 and 2, 3 mod 4 */
+    for (; i + 4 <= n; i += 4) {
+        __m128d a = _mm_loadu_pd(y + i), b = _mm_loadu_pd(y + i + 2);
+        ok0 = _mm_and_pd(ok0, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
+        ok1 = _mm_and_pd(ok1, _mm_and_pd(_mm_cmpge_pd(b, lo), _mm_cmple_pd(b, hi)));
     }
-    good = _mm_movemask_pd(ok) == 3;
+    bad = ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
 #endif
-    for (; i < n; i++) good &= fabs(y[i]) <= SIM_BLOWUP;
-    return good;
+    BLOWN_TAIL(y, i, n, bad);
+    return bad;
 }
 
 /* after an accepted step to t: a bad coordinate of y ends the run with a
@@ -185,7 +190,7 @@ static int within(const double *y, int n)
  * PROGRESS_EVERY the progress callback */
 int sim_stepped(SimRun *s, long steps, double t, const double *y)
 {
-    if (y && !within(y, s->n))
+    if (y && sim_blown(y, (size_t)s->n))
         for (int i = 0; i < s->n; i++) {
             if (fabs(y[i]) <= SIM_BLOWUP) continue;
             const Vehicle *v = s->m.veh;
@@ -322,7 +327,7 @@ static int run_rk4(SimRun *s)
         double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
-        if ((st = sim_rk4_stepped(s, within(y, s->n) ? NULL : y)) != SIM_OK) return st;
+        if ((st = sim_rk4_stepped(s, sim_blown(y, (size_t)s->n) ? y : NULL)) != SIM_OK) return st;
     }
     return SIM_OK;
 }

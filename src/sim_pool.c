@@ -102,50 +102,10 @@ typedef struct Lanes {
     MetricsLanes ml;          /* the runs' statistics while they are here */
 } Lanes;
 
-/* the blow-up check of every lane at once: bit l set when a coordinate of
- * lane l is past SIM_BLOWUP or NaN (|y| <= SIM_BLOWUP fails).  Whole vlanes
- * with AVX2; on the x86-64 baseline two doubles at a time in SSE2, because
- * GCC turns a compare of whole vlanes there into one scalar compare and
- * select per element (callgrind: 2300 instructions a step for the paper
- * truck, 12% of a batch) */
-static inline __attribute__((always_inline)) int blown_vlanes(const vlane *y, int n)
-{
-    vlane_mask ok = ~(vlane_mask){ 0 };
-    for (int i = 0; i < n; i++) ok &= (vlane_mask)(y[i] >= -SIM_BLOWUP) & (vlane_mask)(y[i] <= SIM_BLOWUP);
-    int bad = 0;
-    for (int l = 0; l < LANES; l++) bad |= (ok[l] == 0) << l;
-    return bad;
-}
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
-#define POOL_AVX2 1
-__attribute__((target("avx2"))) static int blown_avx2(const vlane *y, int n) { return blown_vlanes(y, n); }
-#endif
-
-#ifdef __SSE2__
-#include <emmintrin.h>
+/* the blow-up check of every lane at once (sim_blown): the lanes' states are
+ * contiguous doubles, coordinate i of lane l at 4 i + l, so bit l of the
+ * result is lane l's */
 typedef char blown_takes_four_lanes[LANES == 4 ? 1 : -1];
-#endif
-
-static int blown(const vlane *y, int n)
-{
-#ifdef POOL_AVX2
-    if (__builtin_cpu_supports("avx2")) return blown_avx2(y, n);
-#endif
-#ifdef __SSE2__
-    const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
-    __m128d ok0 = _mm_cmpeq_pd(lo, lo), ok1 = ok0;
-    for (int i = 0; i < n; i++) {
-        const double *v = (const double *)&y[i];
-        __m128d a = _mm_loadu_pd(v), b = _mm_loadu_pd(v + 2);
-        ok0 = _mm_and_pd(ok0, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
-        ok1 = _mm_and_pd(ok1, _mm_and_pd(_mm_cmpge_pd(b, lo), _mm_cmple_pd(b, hi)));
-    }
-    return ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
-#else
-    return blown_vlanes(y, n);
-#endif
-}
 
 static void lane_idle(Lanes *w, int l)
 {
@@ -260,7 +220,7 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         lanes_road(&w->lm, te, end);
         lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
-        int bad = blown(w->y, N);
+        int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];

@@ -101,6 +101,10 @@ static inline int sim_rk4_took(SimRun *s)
     s->nsamp++;
     return sim_rk4_next_sample(s);
 }
+/* the coordinates of y[0..n-1] past SIM_BLOWUP or not finite, as a mask:
+ * bit k set when some y[i] with i mod 4 = k is (0: all within the limit;
+ * for states of four runs stored lane by lane, bit l is run l's) */
+int sim_blown(const double *y, size_t n);
 /* after an accepted step to t: a bad coordinate of y (NULL: none) ends the
  * run with a blow-up; every SIM_POLL_EVERY steps Ctrl-C, and the progress
  * callback */
