@@ -2,7 +2,8 @@
 -- figures, each the median of several repetitions (BENCH_REPS, default 5),
 -- with the machine it ran on; BENCH_OUT=file also writes the table there as
 -- markdown (bench/RESULTS.md is one such run); BENCH_ONLY=14 runs sections 1
--- and 4 only.  Run from the source tree:
+-- and 4 only.  The last rows ("T targets") set issue 18's targets against
+-- what this run measured, scaled by the machine's speed (needs section 1).  Run from the source tree:
 -- it needs build/bench/clock.so (wall clock) and build/bench/bench_core (the
 -- right-hand side timed alone), both built by `make bench`.
 --
@@ -58,6 +59,8 @@ local function cores()
 end
 
 local NCORES = cores()
+-- what the sections measured for issue 18's targets (section "T" below)
+local got = {}
 local HZ = tonumber(sh("getconf CLK_TCK 2>/dev/null"):match("%d+")) or 100
 
 -- CPU seconds the whole machine has been busy (all processes, /proc/stat)
@@ -100,6 +103,7 @@ if want(1) then
   for _, rec in ipairs { true, false } do
     local w, c, res = timeit(REPS, one { record = rec })
     local tag = rec and "record on" or "record off"
+    if not rec then got.one = res.duration / w end
     row("1 one run", fmt("simulated s per wall s, %s", tag), fmt("%.0f (cpu: %.0f)", res.duration / w, res.duration / c))
     if rec then
       row("1 one run", "RHS evaluations per simulated s", fmt("%.0f", res.rhs_calls / res.duration))
@@ -107,6 +111,7 @@ if want(1) then
     row("1 one run", fmt("ns per evaluation in the loop, %s", tag),
       fmt("%.0f (cpu: %.0f)", w / res.rhs_calls * 1e9, c / res.rhs_calls * 1e9))
   end
+  got.old = rhs_core.paper_rk4_x_realtime
   row("1 one run", "ns per RHS alone (cpu; no loop, no statistics)", g(rhs_core.rhs_ns))
   -- the general vehicle engine beside the hand-written 14-DOF code it
   -- replaced (bench/paper_rhs.c), on the same states and in the same loop
@@ -253,11 +258,12 @@ if want(4) then
     local d = ndiff(res[1], res[2]) + ndiff(res[1], res[3])
     row("4 batch", fmt("%s: results with lanes and workers identical to one at a time", name),
       d == 0 and "yes (every factor bit for bit)" or fmt("NO: %d values differ", d))
-    return sim / w[2]
+    return sim / w[2], sim / w[3]
   end
   row("4 batch", "the runs", "5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off")
-  local paper = batch("paper truck", T)
+  local paper, paper2 = batch("paper truck", T)
   local six = batch("tractor6", truck.new("tractor6"))
+  got.batch, got.batch2, got.six = paper, paper2, six / paper
   row("4 batch", "tractor6 / paper truck, x real time per core with lanes", fmt("%.2f", six / paper))
 end
 
@@ -311,6 +317,7 @@ if want(6) then
     local ok = os.execute(fmt("%s -q scenarios/paper.lua %s > /dev/null", VRSH, dir))
     local w = clock.wall() - w0
     os.execute(fmt("rm -rf '%s'", dir))
+    if ok then got.paper = w end
     row("6 paper", fmt("scenarios/paper.lua wall time (one run, %d cores), s", NCORES),
       ok and fmt("%.1f", w) or fmt("failed after %.1f s", w))
   else
@@ -393,6 +400,41 @@ if want(9) then
         row("9 cluster", "  MPI path overhead per job (1 rank against the plain build), ms", fmt("%.3f", (w - w0) / n * 1e3))
       end
     end
+  end
+end
+
+---------------------------------------------------------------------------
+-- T. issue 18's targets, scaled to this machine: they were set on the VM of
+-- 2026-12-15, where the old hand-written RHS of the paper's truck
+-- (bench/paper_rhs.c) ran at 1759x real time in bench_core's RK4 loop; the
+-- same loop measured in this run (section 1) gives the machine's factor,
+-- so "2500x there" is 2500 x factor here.  VMs of one kind differ by 2x
+-- and more from day to day, so only such ratios compare across runs.
+---------------------------------------------------------------------------
+if got.old then
+  local f = got.old / 1759
+  row("T targets", "machine factor: the old code's RK4 loop here / on 2026-12-15 (1759x)", fmt("%.0f / 1759 = %.2f", got.old, f))
+  -- scaled: a rate against the old code's (else a plain ratio)
+  local function target(what, have, want, scaled)
+    if not have then return end
+    row("T targets", what, fmt("%.0fx against %.0fx%s: %s", have, want, scaled and " scaled" or "",
+      have >= want and "met" or fmt("not met (%.2f of it)", have / want)))
+  end
+  target("one run, record off, >= 2500x there", got.one, 2500 * f, true)
+  target("batch of 200, 1 worker, >= 5000x there", got.batch, 5000 * f, true)
+  local function ratio(what, have, want)
+    if not have then return end
+    row("T targets", what, fmt("%.2f: %s", have, have >= want and "met" or "not met"))
+  end
+  if got.batch and got.batch2 then
+    ratio(fmt("batch on %d workers >= 1.9x of 1 worker", NCORES), got.batch2 / got.batch, 1.9)
+  end
+  ratio("tractor6 per core >= 0.8x the paper truck's", got.six, 0.8)
+  if got.paper then
+    -- a time: the target is met when the scaled time is not exceeded
+    local want = 8 / f
+    row("T targets", "scenarios/paper.lua < 8 s there", fmt("%.1f s against %.1f s scaled: %s", got.paper, want,
+      got.paper < want and "met" or fmt("not met (%.2fx the time)", got.paper / want)))
   end
 end
 
