@@ -3,8 +3,14 @@
  * arms, computed in every lane, and a per-lane select: a lane gets the arm
  * its own values take, computed by the same operations in the same order,
  * so the lanes reproduce the one-run path to the last bit.  (The build is
- * ISO C, so no multiply-add is contracted; the AVX2 clone has no FMA.) */
+ * ISO C, so no multiply-add is contracted; the AVX2 clone has no FMA.)  An
+ * arm no lane can take is skipped, and a select every lane passes is not
+ * made (LaneUnit's flags, set with the lanes' numbers).  The RK4 step's
+ * combinations and its blow-up check run in the loop of each stage's
+ * gather, so a stage's derivative is never stored to be read back. */
 #include "lanes.h"
+#include "sim_run.h"
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,125 +20,185 @@
 #define LANES_CLONES VMATH_CLONES
 #define LANES_INLINE VMATH_INLINE
 
-LANES_INLINE vlane link_force_v(const LaneUnit *P, int fric, const vlane *dp, const vlane *ddp)
+/* a link's force in every lane: the friction arm where any lane has
+ * friction (selected where fr is not 0, unless every lane's is not), the
+ * stop's where any lane has a stop (d > fd fails everywhere when every fd is
+ * INFINITY, so that select would return F in every lane) */
+LANES_INLINE vlane link_force_v(const LaneUnit *P, vlane d, vlane dd)
 {
-    vlane d = *dp, dd = *ddp;
     vlane F = P->k * d + P->c * dd;
-    if (fric) F = sel(P->fr != 0.0, F + P->fr * tanh_v(dd * P->inv_vmu), F);
-    return sel(d > P->fd, F + P->kbs * (d - P->fd), F);
+    if (P->fric) {
+        vlane Ff = F + P->fr * tanh_v(dd * P->inv_vmu);
+        F = P->fric == LANE_FRIC_ALL ? Ff : sel(P->fr != 0.0, Ff, F);
+    }
+    if (P->stop) F = sel(d > P->fd, F + P->kbs * (d - P->fd), F);
+    return F;
 }
 
-LANES_INLINE vlane tyre_force_v(const LaneUnit *P, int s, const vlane *up, const vlane *udp)
+LANES_INLINE vlane tyre_force_v(const LaneUnit *P, int s, vlane u, vlane ud)
 {
-    vlane u = *up, ud = *udp;
     vmask on = P->dS[s] + u > 0.0;
     vlane F = P->FS[s] + P->k * u + P->c * ud;
     return sel(on & (F > 0.0), F, splat(0.0));
 }
 
-/* model_rhs_road, line for line */
-LANES_INLINE void rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict dy,
-                      vlane *restrict FT, vlane *restrict D)
+/* the vector at byte offset off from x (the layout's offsets: LaneUnit) */
+LANES_INLINE vlane at(const vlane *x, int off) { return *(const vlane *)(const void *)((const char *)x + off); }
+LANES_INLINE vlane *at_w(vlane *x, int off) { return (vlane *)(void *)((char *)x + off); }
+
+/* model_rhs_road's forces, line for line: S and R of every unit into SR
+ * (the link units', then the tyre units', then 0 at the layout's zslot) */
+LANES_INLINE void forces(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict SR,
+                         vlane *restrict FT, vlane *restrict D)
 {
     const Vehicle *v = lm->layout;
-    const int n = v->ndof;
-    const vlane *q = y, *w = y + n;
-    vlane SR[2 * (VEH_MAXLINK + VEH_MAXTYRE) + 1], dl[VEH_MAXLINK];
-    const unsigned char *fric = lm->fric;
-
-    for (int k = 0; k < v->nlunit; k++) {
-        const VehUnit *U = &v->lu[k];
-        const LaneUnit *P = &lm->lu[k];
-        const int *i = U->zd, *ip = U->pd;
+    const vlane *q = y, *w = y + v->ndof;
+    vlane dl[VEH_MAXLINK];
+    const LaneUnit *P = lm->lu, *Pend = P + v->nlunit;
+    for (; P < Pend; P++, SR += 2) {
+        const int *i = P->zq, *ip = P->pq;
         const vlane *c = P->zc, *cp = P->pc;
-        vlane z = (c[0] * q[i[0]] + c[1] * q[i[1]]) + (c[2] * q[i[2]] + c[3] * q[i[3]]);
-        vlane zd = (c[0] * w[i[0]] + c[1] * w[i[1]]) + (c[2] * w[i[2]] + c[3] * w[i[3]]);
-        vlane p = cp[0] * q[ip[0]] + cp[1] * q[ip[1]], pd = cp[0] * w[ip[0]] + cp[1] * w[ip[1]];
+        vlane z = (c[0] * at(q, i[0]) + c[1] * at(q, i[1])) + (c[2] * at(q, i[2]) + c[3] * at(q, i[3]));
+        vlane zd = (c[0] * at(w, i[0]) + c[1] * at(w, i[1])) + (c[2] * at(w, i[2]) + c[3] * at(w, i[3]));
+        vlane p = cp[0] * at(q, ip[0]) + cp[1] * at(q, ip[1]), pd = cp[0] * at(w, ip[0]) + cp[1] * at(w, ip[1]);
         vlane da = z + p, dda = zd + pd, db = z - p, ddb = zd - pd;
-        vlane Fa = link_force_v(P, fric[k], &da, &dda);
-        dl[U->e] = z + p;
-        if (U->pair) {
-            vlane Fb = link_force_v(P, fric[k], &db, &ddb);
-            dl[U->e + 1] = z - p;
-            SR[2 * k] = Fa + Fb;
-            SR[2 * k + 1] = Fa - Fb;
+        vlane Fa = link_force_v(P, da, dda);
+        if (D) *at_w(dl, P->eo) = da;
+        if (P->pair) {
+            vlane Fb = link_force_v(P, db, ddb);
+            if (D) *at_w(dl, P->eo + (int)sizeof(vlane)) = db;
+            SR[0] = Fa + Fb;
+            SR[1] = Fa - Fb;
         } else {
-            SR[2 * k] = SR[2 * k + 1] = Fa;
+            SR[0] = SR[1] = Fa;
         }
     }
-    vlane *ST = SR + 2 * v->nlunit;
-    for (int k = 0; k < v->ntunit; k++) {
-        const VehUnit *U = &v->tu[k];
-        const LaneUnit *P = &lm->tu[k];
-        int t = U->e;
-        const int *i = U->zd;
+    for (P = lm->tu, Pend = P + v->ntunit; P < Pend; P++, SR += 2) {
+        const int *i = P->zq, t = P->eo;
         const vlane *c = P->zc;
-        vlane z = c[0] * q[i[0]] + c[1] * q[i[1]], zd = c[0] * w[i[0]] + c[1] * w[i[1]];
-        vlane p = P->pc[0] * q[U->pd[0]], pd = P->pc[0] * w[U->pd[0]];
-        vlane ua = in->r[t] - (z + p), uda = in->rd[t] - (zd + pd);
-        vlane Fa = tyre_force_v(P, 0, &ua, &uda);
-        if (FT) FT[t] = Fa;
+        vlane z = c[0] * at(q, i[0]) + c[1] * at(q, i[1]), zd = c[0] * at(w, i[0]) + c[1] * at(w, i[1]);
+        vlane p = P->pc[0] * at(q, P->pq[0]), pd = P->pc[0] * at(w, P->pq[0]);
+        vlane ua = at(in->r, t) - (z + p), uda = at(in->rd, t) - (zd + pd);
+        vlane Fa = tyre_force_v(P, 0, ua, uda);
+        if (FT) *at_w(FT, t) = Fa;
         vlane Ta = Fa - P->FS[0];
-        if (U->pair) {
-            vlane ub = in->r[t + 1] - (z - p), udb = in->rd[t + 1] - (zd - pd);
-            vlane Fb = tyre_force_v(P, 1, &ub, &udb);
-            if (FT) FT[t + 1] = Fb;
+        if (P->pair) {
+            const int t1 = t + (int)sizeof(vlane);
+            vlane ub = at(in->r, t1) - (z - p), udb = at(in->rd, t1) - (zd - pd);
+            vlane Fb = tyre_force_v(P, 1, ub, udb);
+            if (FT) *at_w(FT, t1) = Fb;
             vlane Tb = Fb - P->FS[1];
-            ST[2 * k] = Ta + Tb;
-            ST[2 * k + 1] = Ta - Tb;
+            SR[0] = Ta + Tb;
+            SR[1] = Ta - Tb;
         } else {
-            ST[2 * k] = ST[2 * k + 1] = Ta;
+            SR[0] = SR[1] = Ta;
         }
     }
     if (D)
         for (int k = 0; k < v->nsusp; k++) D[k] = dl[v->susp_link[k]];
-    for (int i = 0; i < n; i++) dy[i] = w[i];
+}
+
+/* What a stage does with the derivative (w, a) of its state: the RK4
+ * combinations, fused into the loop of the gather, DOF by DOF, so that no
+ * derivative is stored to be read again (the velocity half of a stage's
+ * derivative is its state's w, read there).  Each is sim.c's sum, the same
+ * operations in the same order: y + h2 k2 and y + h k3 as y + h k, the end
+ * y + h6 ((k1 + 2 (k2 + k3)) + k4) with its first sum s taken at the third
+ * stage. */
+enum { ST_RHS, ST_K2, ST_K3, ST_K4 };
+typedef struct Stage {
+    const vlane *y, *k1;      /* the step's start, its derivative */
+    const vlane *w, *w2;      /* this stage's velocities; K3: k2's (the first stage state's) */
+    vlane *out;               /* RHS: the derivative; K2, K3: the next stage state; K4: the new state */
+    vlane *a2, *s;            /* k2's accelerations (K2 writes, K3 reads); the sum s (K3 writes, K4 reads) */
+    vlane h;                  /* the stage's step: h/2, h, h/6 */
+    vmask ok;                 /* K4: the lanes where every coordinate is within SIM_BLOWUP */
+} Stage;
+
+LANES_INLINE void stage_dof(Stage *S, int kind, int n, int i, vlane a)
+{
+    const vlane *y = S->y, *w = S->w;
+    vlane *o = S->out;
+    if (kind == ST_RHS) {
+        o[i] = w[i];
+        o[n + i] = a;
+    } else if (kind == ST_K2) {
+        S->a2[i] = a;
+        o[i] = y[i] + S->h * w[i];
+        o[n + i] = y[n + i] + S->h * a;
+    } else if (kind == ST_K3) {
+        o[i] = y[i] + S->h * w[i];
+        o[n + i] = y[n + i] + S->h * a;
+        S->s[i] = S->k1[i] + 2.0 * (S->w2[i] + w[i]);
+        S->s[n + i] = S->k1[n + i] + 2.0 * (S->a2[i] + a);
+    } else {
+        vlane ov = y[i] + S->h * (S->s[i] + w[i]), oa = y[n + i] + S->h * (S->s[n + i] + a);
+        o[i] = ov;
+        o[n + i] = oa;
+        /* sim_blown's test, |x| <= SIM_BLOWUP (false for a NaN) */
+        const vbits mag = VMATH_4(0x7fffffffffffffffULL);
+        S->ok &= (vmask)((vlane)((vbits)ov & mag) <= SIM_BLOWUP) & (vmask)((vlane)((vbits)oa & mag) <= SIM_BLOWUP);
+    }
+}
+
+/* model_rhs_road's J^T F, DOF by DOF, each DOF's acceleration handed to the stage */
+LANES_INLINE void gather(const LaneModel *lm, vlane *restrict SR, Stage *S, int kind)
+{
+    const Vehicle *v = lm->layout;
+    const int n = v->ndof;
     SR[v->zslot] = splat(0.0);
     const vlane *g = lm->g;
+    const int *s = lm->gso;
     if (v->gw == 3) {
-        for (int i = 0; i < n; i++) {
-            const int *s = v->gpslot[i];
-            const vlane *c = g + 4 * i;
-            dy[n + i] = c[0] * SR[s[0]] + c[1] * SR[s[1]] + c[2] * SR[s[2]];
-        }
+        for (int i = 0; i < n; i++, g += 4, s += 4)
+            stage_dof(S, kind, n, i, g[0] * at(SR, s[0]) + g[1] * at(SR, s[1]) + g[2] * at(SR, s[2]));
     } else if (v->gw == 4) {
-        for (int i = 0; i < n; i++) {
-            const int *s = v->gpslot[i];
-            const vlane *c = g + 4 * i;
-            dy[n + i] = (c[0] * SR[s[0]] + c[1] * SR[s[1]]) + (c[2] * SR[s[2]] + c[3] * SR[s[3]]);
-        }
+        for (int i = 0; i < n; i++, g += 4, s += 4)
+            stage_dof(S, kind, n, i, (g[0] * at(SR, s[0]) + g[1] * at(SR, s[1])) + (g[2] * at(SR, s[2]) + g[3] * at(SR, s[3])));
     } else {
         for (int i = 0; i < n; i++) {
             vlane a = splat(0.0);
-            for (int j = v->gstart[i]; j < v->gstart[i + 1]; j++) a += g[j] * SR[v->gslot[j]];
-            dy[n + i] = a * lm->inv_mass[i];
+            for (int j = v->gstart[i]; j < v->gstart[i + 1]; j++) a += g[j] * at(SR, s[j]);
+            stage_dof(S, kind, n, i, a * lm->inv_mass[i]);
         }
     }
 }
+
+/* SR's rows: S and R of every unit, and the zero slot */
+enum { NSR = 2 * (VEH_MAXLINK + VEH_MAXTYRE) + 1 };
 
 LANES_CLONES
 void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict dy,
                vlane *restrict FT, vlane *restrict D)
 {
-    rhs(lm, in, y, dy, FT, D);
+    vlane SR[NSR];
+    Stage S = { .w = y + lm->layout->ndof, .out = dy };
+    forces(lm, in, y, SR, FT, D);
+    gather(lm, SR, &S, ST_RHS);
 }
 
 LANES_CLONES
-void lanes_rk4(const LaneModel *lm, const double *hl, const vlane *y, const vlane *k1, const LaneRoad *mid,
-               const LaneRoad *end, vlane *out)
+int lanes_rk4(const LaneModel *lm, const double *hl, const vlane *y, const vlane *k1, const LaneRoad *mid,
+              const LaneRoad *end, vlane *out)
 {
-    const int N = lm->layout->nstate;
-    vlane yt[VEH_MAXSTATE], k2[VEH_MAXSTATE], k3[VEH_MAXSTATE], k4[VEH_MAXSTATE], h;
+    const int N = lm->layout->nstate, n = lm->layout->ndof;
+    vlane yt1[VEH_MAXSTATE], yt2[VEH_MAXSTATE], yt3[VEH_MAXSTATE], s[VEH_MAXSTATE], a2[VEH_MAXDOF], SR[NSR], h;
     for (int l = 0; l < LANES; l++) h[l] = hl[l];
     vlane h2 = 0.5 * h;
-    for (int i = 0; i < N; i++) yt[i] = y[i] + h2 * k1[i];
-    rhs(lm, mid, yt, k2, NULL, NULL);
-    for (int i = 0; i < N; i++) yt[i] = y[i] + h2 * k2[i];
-    rhs(lm, mid, yt, k3, NULL, NULL);
-    for (int i = 0; i < N; i++) yt[i] = y[i] + h * k3[i];
-    rhs(lm, end, yt, k4, NULL, NULL);
-    vlane h6 = h / 6.0;
-    for (int i = 0; i < N; i++) out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    for (int i = 0; i < N; i++) yt1[i] = y[i] + h2 * k1[i];
+    Stage S = { .y = y, .k1 = k1, .a2 = a2, .s = s, .ok = ~(vmask){ 0 } };
+    forces(lm, mid, yt1, SR, NULL, NULL);
+    S.w = yt1 + n; S.out = yt2; S.h = h2;
+    gather(lm, SR, &S, ST_K2);
+    forces(lm, mid, yt2, SR, NULL, NULL);
+    S.w = yt2 + n; S.w2 = yt1 + n; S.out = yt3; S.h = h;
+    gather(lm, SR, &S, ST_K3);
+    forces(lm, end, yt3, SR, NULL, NULL);
+    S.w = yt3 + n; S.out = out; S.h = h / 6.0;
+    gather(lm, SR, &S, ST_K4);
+    int bad = 0;
+    for (int l = 0; l < LANES; l++) bad |= (S.ok[l] == 0) << l;
+    return bad;
 }
 
 static int same_ints(const int *a, const int *b, int n) { return memcmp(a, b, (size_t)n * sizeof *a) == 0; }
@@ -160,6 +226,15 @@ int lanes_compatible(const Vehicle *a, const Vehicle *b)
     return same_ints(a->gstart, b->gstart, a->ndof + 1) && same_ints(a->gslot, b->gslot, a->gstart[a->ndof]);
 }
 
+/* a unit's rows as byte offsets (LaneUnit), the same in every lane */
+static void unit_rows(LaneUnit *P, const VehUnit *U)
+{
+    for (int j = 0; j < 4; j++) P->zq[j] = U->zd[j] * (int)sizeof(vlane);
+    for (int j = 0; j < 2; j++) P->pq[j] = U->pd[j] * (int)sizeof(vlane);
+    P->eo = U->e * (int)sizeof(vlane);
+    P->pair = U->pair;
+}
+
 int lanemodel_init(LaneModel *lm, const Vehicle *layout)
 {
     memset(lm, 0, sizeof *lm);
@@ -168,7 +243,7 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     size_t nv = (size_t)lm->ng + (size_t)layout->ndof;
     size_t units = (size_t)(layout->nlunit + layout->ntunit);
     size_t bytes = units * sizeof(LaneUnit) + (nv + 2 * (size_t)layout->ntunit) * sizeof(vlane)
-                 + (size_t)(layout->nlunit + layout->ntunit) + 1;
+                 + (size_t)lm->ng * sizeof(int) + (size_t)layout->ntunit + 1;
     if (posix_memalign(&lm->mem, 64, bytes) != 0) { lm->mem = NULL; return -1; }
     memset(lm->mem, 0, bytes);
     lm->lu = lm->mem;
@@ -177,8 +252,12 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     lm->inv_mass = lm->g + lm->ng;
     lm->rtoff = lm->inv_mass + layout->ndof;
     lm->rswap = (vlane_mask *)(void *)(lm->rtoff + layout->ntunit);
-    lm->fric = (unsigned char *)(lm->rswap + layout->ntunit);
-    lm->rswapany = lm->fric + layout->nlunit;
+    lm->gso = (int *)(void *)(lm->rswap + layout->ntunit);
+    lm->rswapany = (unsigned char *)(lm->gso + lm->ng);
+    for (int k = 0; k < layout->nlunit; k++) unit_rows(&lm->lu[k], &layout->lu[k]);
+    for (int k = 0; k < layout->ntunit; k++) unit_rows(&lm->tu[k], &layout->tu[k]);
+    for (int j = 0; j < lm->ng; j++)
+        lm->gso[j] = (layout->gw ? layout->gpslot[j / 4][j % 4] : layout->gslot[j]) * (int)sizeof(vlane);
     for (int l = 0; l < LANES; l++) lanemodel_set(lm, l, NULL);
     return 0;
 }
@@ -216,10 +295,18 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m)
         for (int j = 0; j < lm->ng; j++) lm->g[j][l] = v->gcoef[j];
     }
     for (int i = 0; i < v->ndof; i++) lm->inv_mass[i][l] = v->inv_mass[i];
-    /* a unit needs the friction arm when any lane has friction there */
+    /* a unit needs the friction arm when any lane has friction there (and
+     * no select when every lane has), the stop's when any lane has a stop */
     for (int k = 0; k < v->nlunit; k++) {
-        lm->fric[k] = 0;
-        for (int j = 0; j < LANES; j++) lm->fric[k] |= lm->lu[k].fr[j] != 0.0;
+        LaneUnit *P = &lm->lu[k];
+        int some = 0, all = 1;
+        P->stop = 0;
+        for (int j = 0; j < LANES; j++) {
+            some |= P->fr[j] != 0.0;
+            all &= P->fr[j] != 0.0;
+            P->stop |= P->fd[j] < INFINITY;
+        }
+        P->fric = all ? LANE_FRIC_ALL : some ? LANE_FRIC_SOME : 0;
     }
     set_road(lm, l, m);
 }

@@ -14,11 +14,18 @@
 
 enum { LANES = VW };
 
-/* a unit's numbers (VehUnit's), one per lane */
+/* a unit's numbers (VehUnit's), one per lane, and its layout's rows as
+ * the right-hand side reads them: byte offsets of its terms' coordinates
+ * into q (and w), of its first element into the rows of elements */
+enum { LANE_FRIC_SOME = 1, LANE_FRIC_ALL = 2 };
 typedef struct LaneUnit {
     vlane zc[4], pc[2];
     vlane k, c, fr, inv_vmu, kbs, fd;
     vlane FS[2], dS[2];
+    int zq[4], pq[2];        /* VehUnit's zd, pd, times sizeof(vlane) */
+    int eo, pair;            /* VehUnit's e, times sizeof(vlane); 1 for a mirror pair */
+    int fric;                /* links: 0, or friction in some lanes or all (LANE_FRIC_*) */
+    int stop;                /* links: 1 when some lane's fd is not INFINITY */
 } LaneUnit;
 
 typedef struct LaneModel {
@@ -27,8 +34,8 @@ typedef struct LaneModel {
     int ng;                  /* gather terms: ndof * gw, or gstart[ndof] */
     LaneUnit *lu, *tu;       /* link units, tyre units */
     vlane *g;                /* gather coefficients (gpcoef or gcoef) */
+    int *gso;                /* their slots (gpslot or gslot), times sizeof(vlane) */
     vlane *inv_mass;         /* per DOF (the unpadded gather only) */
-    unsigned char *fric;     /* per link unit: 1 when any lane has friction there */
     /* the road reads of lanes_road, all lanes at once: each lane's speed and
      * road numbers (lanemodel_set; a lane that reads no road here holds
      * harmless values and is masked off) */
@@ -70,8 +77,11 @@ void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y,
                vlane *restrict FT, vlane *restrict D);
 
 /* One classic RK4 step of length h[l] in every lane, as sim.c's one-run
- * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at t + h/2 and t + h. */
-void lanes_rk4(const LaneModel *lm, const double *h, const vlane *y, const vlane *k1, const LaneRoad *mid,
+ * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at t
+ * + h/2 and t + h; out must not overlap y or k1.  Returns sim_blown of the
+ * new state: bit l set when a coordinate of lane l is past SIM_BLOWUP or not
+ * finite. */
+int lanes_rk4(const LaneModel *lm, const double *h, const vlane *y, const vlane *k1, const LaneRoad *mid,
                const LaneRoad *end, vlane *out);
 
 #endif

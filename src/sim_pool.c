@@ -102,11 +102,6 @@ typedef struct Lanes {
     MetricsLanes ml;          /* the runs' statistics while they are here */
 } Lanes;
 
-/* the blow-up check of every lane at once (sim_blown): the lanes' states are
- * contiguous doubles, coordinate i of lane l at 4 i + l, so bit l of the
- * result is lane l's */
-typedef char blown_takes_four_lanes[LANES == 4 ? 1 : -1];
-
 static void lane_idle(Lanes *w, int l)
 {
     w->slot[l].job = NONE;
@@ -218,9 +213,9 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         }
         lanes_road(&w->lm, tm, &w->mid);
         lanes_road(&w->lm, te, end);
-        lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
+        /* bit l of bad: lane l's new state fails sim_blown */
+        int bad = lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
-        int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];

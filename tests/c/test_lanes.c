@@ -2,7 +2,8 @@
  * states that reach every arm of the force laws (lift-off, bump stops,
  * friction rates in each branch of tanh, a NaN), four different vehicles of
  * one layout on four roads give model_rhs_road's values to the last bit, for
- * layouts with the padded and the general gather; so does one RK4 step;
+ * layouts with the padded and the general gather; so does one RK4 step
+ * (and its blow-up mask is sim_blown's);
  * and the layouts that can share lanes are the ones that compile alike.
  * The pool (sim_pool.h): a mixed batch -- two layouts, parameter variants,
  * speeds, roads, flat runs, samples off the step grid, records, comfort
@@ -15,6 +16,7 @@
 #include "road.h"
 #include "batch.h"
 #include "sim_pool.h"
+#include "sim_run.h"
 #include "truck.h"
 #include "vehicle.h"
 #include <float.h>
@@ -114,7 +116,10 @@ static void compare(Vehicle *const v[LANES], Road *const road[LANES], int trials
                 y[i][l] = i < n ? logrand(-4, -1.3) : logrand(-4.5, 0.5);
         if (trial == 7) y[n][2] = NAN;               /* a NaN stays in its own lane */
         lanes_rhs(&lm, &in, y, dy, FT, D);
-        lanes_rk4(&lm, h, y, dy, &mid, &in, out);
+        int blown = lanes_rk4(&lm, h, y, dy, &mid, &in, out);
+        CHECK(blown == sim_blown((const double *)out, (size_t)N * LANES),
+              "trial %d: lanes_rk4's blow-up mask %d, sim_blown's %d", trial, blown,
+              sim_blown((const double *)out, (size_t)N * LANES));
         for (int l = 0; l < LANES && !bad; l++) {
             ModelRoad r, rm;
             double ys[VEH_MAXSTATE], dys[VEH_MAXSTATE], FTs[VEH_MAXTYRE], Ds[VEH_MAXLINK];
