@@ -24,14 +24,14 @@
  * friction (selected where fr is not 0, unless every lane's is not), the
  * stop's where any lane has a stop (d > fd fails everywhere when every fd is
  * INFINITY, so that select would return F in every lane) */
-LANES_INLINE vlane link_force_v(const LaneUnit *P, vlane d, vlane dd)
+LANES_INLINE vlane link_force_v(const LaneUnit *P, int fric, int stop, vlane d, vlane dd)
 {
     vlane F = P->k * d + P->c * dd;
-    if (P->fric) {
+    if (fric) {
         vlane Ff = F + P->fr * tanh_v(dd * P->inv_vmu);
-        F = P->fric == LANE_FRIC_ALL ? Ff : sel(P->fr != 0.0, Ff, F);
+        F = fric == LANE_FRIC_ALL ? Ff : sel(P->fr != 0.0, Ff, F);
     }
-    if (P->stop) F = sel(d > P->fd, F + P->kbs * (d - P->fd), F);
+    if (stop) F = sel(d > P->fd, F + P->kbs * (d - P->fd), F);
     return F;
 }
 
@@ -46,56 +46,81 @@ LANES_INLINE vlane tyre_force_v(const LaneUnit *P, int s, vlane u, vlane ud)
 LANES_INLINE vlane at(const vlane *x, int off) { return *(const vlane *)(const void *)((const char *)x + off); }
 LANES_INLINE vlane *at_w(vlane *x, int off) { return (vlane *)(void *)((char *)x + off); }
 
+/* a link unit's S and R into SR[0], SR[1], its compressions into dl (when
+ * not NULL), with its flags given (constants where the caller knows them) */
+LANES_INLINE void link_unit(const LaneUnit *P, int pair, int fric, int stop, const vlane *q, const vlane *w,
+                            vlane *SR, vlane *dl)
+{
+    const int *i = P->zq, *ip = P->pq;
+    const vlane *c = P->zc, *cp = P->pc;
+    vlane z = (c[0] * at(q, i[0]) + c[1] * at(q, i[1])) + (c[2] * at(q, i[2]) + c[3] * at(q, i[3]));
+    vlane zd = (c[0] * at(w, i[0]) + c[1] * at(w, i[1])) + (c[2] * at(w, i[2]) + c[3] * at(w, i[3]));
+    vlane p = cp[0] * at(q, ip[0]) + cp[1] * at(q, ip[1]), pd = cp[0] * at(w, ip[0]) + cp[1] * at(w, ip[1]);
+    vlane da = z + p, dda = zd + pd, db = z - p, ddb = zd - pd;
+    vlane Fa = link_force_v(P, fric, stop, da, dda);
+    if (dl) *at_w(dl, P->eo) = da;
+    if (pair) {
+        vlane Fb = link_force_v(P, fric, stop, db, ddb);
+        if (dl) *at_w(dl, P->eo + (int)sizeof(vlane)) = db;
+        SR[0] = Fa + Fb;
+        SR[1] = Fa - Fb;
+    } else {
+        SR[0] = SR[1] = Fa;
+    }
+}
+
+/* a tyre unit's S and R into SR[0], SR[1], its forces into FT (when not NULL) */
+LANES_INLINE void tyre_unit(const LaneUnit *P, int pair, const vlane *q, const vlane *w, const LaneRoad *in,
+                            vlane *SR, vlane *FT)
+{
+    const int *i = P->zq, t = P->eo;
+    const vlane *c = P->zc;
+    vlane z = c[0] * at(q, i[0]) + c[1] * at(q, i[1]), zd = c[0] * at(w, i[0]) + c[1] * at(w, i[1]);
+    vlane p = P->pc[0] * at(q, P->pq[0]), pd = P->pc[0] * at(w, P->pq[0]);
+    vlane ua = at(in->r, t) - (z + p), uda = at(in->rd, t) - (zd + pd);
+    vlane Fa = tyre_force_v(P, 0, ua, uda);
+    if (FT) *at_w(FT, t) = Fa;
+    vlane Ta = Fa - P->FS[0];
+    if (pair) {
+        const int t1 = t + (int)sizeof(vlane);
+        vlane ub = at(in->r, t1) - (z - p), udb = at(in->rd, t1) - (zd - pd);
+        vlane Fb = tyre_force_v(P, 1, ub, udb);
+        if (FT) *at_w(FT, t1) = Fb;
+        vlane Tb = Fb - P->FS[1];
+        SR[0] = Ta + Tb;
+        SR[1] = Ta - Tb;
+    } else {
+        SR[0] = SR[1] = Ta;
+    }
+}
+
 /* model_rhs_road's forces, line for line: S and R of every unit into SR
- * (the link units', then the tyre units', then 0 at the layout's zslot) */
+ * (the link units', then the tyre units', then 0 at the layout's zslot).
+ * The common kinds of unit have their own code, the flags constants: a
+ * paired link with friction in every lane and a stop, one with neither;
+ * tyres all in pairs. */
 LANES_INLINE void forces(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict SR,
                          vlane *restrict FT, vlane *restrict D)
 {
     const Vehicle *v = lm->layout;
     const vlane *q = y, *w = y + v->ndof;
-    vlane dl[VEH_MAXLINK];
+    vlane dlbuf[VEH_MAXLINK], *dl = D ? dlbuf : NULL;
     const LaneUnit *P = lm->lu, *Pend = P + v->nlunit;
     for (; P < Pend; P++, SR += 2) {
-        const int *i = P->zq, *ip = P->pq;
-        const vlane *c = P->zc, *cp = P->pc;
-        vlane z = (c[0] * at(q, i[0]) + c[1] * at(q, i[1])) + (c[2] * at(q, i[2]) + c[3] * at(q, i[3]));
-        vlane zd = (c[0] * at(w, i[0]) + c[1] * at(w, i[1])) + (c[2] * at(w, i[2]) + c[3] * at(w, i[3]));
-        vlane p = cp[0] * at(q, ip[0]) + cp[1] * at(q, ip[1]), pd = cp[0] * at(w, ip[0]) + cp[1] * at(w, ip[1]);
-        vlane da = z + p, dda = zd + pd, db = z - p, ddb = zd - pd;
-        vlane Fa = link_force_v(P, da, dda);
-        if (D) *at_w(dl, P->eo) = da;
-        if (P->pair) {
-            vlane Fb = link_force_v(P, db, ddb);
-            if (D) *at_w(dl, P->eo + (int)sizeof(vlane)) = db;
-            SR[0] = Fa + Fb;
-            SR[1] = Fa - Fb;
-        } else {
-            SR[0] = SR[1] = Fa;
+        switch (P->kind) {
+        case LANE_KIND(1, LANE_FRIC_ALL, 1): link_unit(P, 1, LANE_FRIC_ALL, 1, q, w, SR, dl); break;
+        case LANE_KIND(1, 0, 0): link_unit(P, 1, 0, 0, q, w, SR, dl); break;
+        default: link_unit(P, P->pair, P->fric, P->stop, q, w, SR, dl);
         }
     }
-    for (P = lm->tu, Pend = P + v->ntunit; P < Pend; P++, SR += 2) {
-        const int *i = P->zq, t = P->eo;
-        const vlane *c = P->zc;
-        vlane z = c[0] * at(q, i[0]) + c[1] * at(q, i[1]), zd = c[0] * at(w, i[0]) + c[1] * at(w, i[1]);
-        vlane p = P->pc[0] * at(q, P->pq[0]), pd = P->pc[0] * at(w, P->pq[0]);
-        vlane ua = at(in->r, t) - (z + p), uda = at(in->rd, t) - (zd + pd);
-        vlane Fa = tyre_force_v(P, 0, ua, uda);
-        if (FT) *at_w(FT, t) = Fa;
-        vlane Ta = Fa - P->FS[0];
-        if (P->pair) {
-            const int t1 = t + (int)sizeof(vlane);
-            vlane ub = at(in->r, t1) - (z - p), udb = at(in->rd, t1) - (zd - pd);
-            vlane Fb = tyre_force_v(P, 1, ub, udb);
-            if (FT) *at_w(FT, t1) = Fb;
-            vlane Tb = Fb - P->FS[1];
-            SR[0] = Ta + Tb;
-            SR[1] = Ta - Tb;
-        } else {
-            SR[0] = SR[1] = Ta;
-        }
-    }
+    P = lm->tu;
+    Pend = P + v->ntunit;
+    if (lm->tpairs)
+        for (; P < Pend; P++, SR += 2) tyre_unit(P, 1, q, w, in, SR, FT);
+    else
+        for (; P < Pend; P++, SR += 2) tyre_unit(P, P->pair, q, w, in, SR, FT);
     if (D)
-        for (int k = 0; k < v->nsusp; k++) D[k] = dl[v->susp_link[k]];
+        for (int k = 0; k < v->nsusp; k++) D[k] = dlbuf[v->susp_link[k]];
 }
 
 /* What a stage does with the derivative (w, a) of its state: the RK4
@@ -141,7 +166,9 @@ LANES_INLINE void stage_dof(Stage *S, int kind, int n, int i, vlane a)
     }
 }
 
-/* model_rhs_road's J^T F, DOF by DOF, each DOF's acceleration handed to the stage */
+/* model_rhs_road's J^T F, DOF by DOF, each DOF's acceleration handed to
+ * the stage (the padded gathers two DOFs an iteration: the loop's own
+ * count and jump were a tenth of it) */
 LANES_INLINE void gather(const LaneModel *lm, vlane *restrict SR, Stage *S, int kind)
 {
     const Vehicle *v = lm->layout;
@@ -150,9 +177,11 @@ LANES_INLINE void gather(const LaneModel *lm, vlane *restrict SR, Stage *S, int 
     const vlane *g = lm->g;
     const int *s = lm->gso;
     if (v->gw == 3) {
+#pragma GCC unroll 2
         for (int i = 0; i < n; i++, g += 4, s += 4)
             stage_dof(S, kind, n, i, g[0] * at(SR, s[0]) + g[1] * at(SR, s[1]) + g[2] * at(SR, s[2]));
     } else if (v->gw == 4) {
+#pragma GCC unroll 2
         for (int i = 0; i < n; i++, g += 4, s += 4)
             stage_dof(S, kind, n, i, (g[0] * at(SR, s[0]) + g[1] * at(SR, s[1])) + (g[2] * at(SR, s[2]) + g[3] * at(SR, s[3])));
     } else {
@@ -185,6 +214,7 @@ int lanes_rk4(const LaneModel *lm, const double *hl, const vlane *y, const vlane
     vlane yt1[VEH_MAXSTATE], yt2[VEH_MAXSTATE], yt3[VEH_MAXSTATE], s[VEH_MAXSTATE], a2[VEH_MAXDOF], SR[NSR], h;
     for (int l = 0; l < LANES; l++) h[l] = hl[l];
     vlane h2 = 0.5 * h;
+#pragma GCC unroll 4   /* three of the loop's six instructions were its own */
     for (int i = 0; i < N; i++) yt1[i] = y[i] + h2 * k1[i];
     Stage S = { .y = y, .k1 = k1, .a2 = a2, .s = s, .ok = ~(vmask){ 0 } };
     forces(lm, mid, yt1, SR, NULL, NULL);
@@ -255,7 +285,11 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     lm->gso = (int *)(void *)(lm->rswap + layout->ntunit);
     lm->rswapany = (unsigned char *)(lm->gso + lm->ng);
     for (int k = 0; k < layout->nlunit; k++) unit_rows(&lm->lu[k], &layout->lu[k]);
-    for (int k = 0; k < layout->ntunit; k++) unit_rows(&lm->tu[k], &layout->tu[k]);
+    lm->tpairs = 1;
+    for (int k = 0; k < layout->ntunit; k++) {
+        unit_rows(&lm->tu[k], &layout->tu[k]);
+        lm->tpairs &= layout->tu[k].pair;
+    }
     for (int j = 0; j < lm->ng; j++)
         lm->gso[j] = (layout->gw ? layout->gpslot[j / 4][j % 4] : layout->gslot[j]) * (int)sizeof(vlane);
     for (int l = 0; l < LANES; l++) lanemodel_set(lm, l, NULL);
@@ -307,6 +341,7 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m)
             P->stop |= P->fd[j] < INFINITY;
         }
         P->fric = all ? LANE_FRIC_ALL : some ? LANE_FRIC_SOME : 0;
+        P->kind = LANE_KIND(P->pair, P->fric, P->stop);
     }
     set_road(lm, l, m);
 }

@@ -26,7 +26,9 @@ typedef struct LaneUnit {
     int eo, pair;            /* VehUnit's e, times sizeof(vlane); 1 for a mirror pair */
     int fric;                /* links: 0, or friction in some lanes or all (LANE_FRIC_*) */
     int stop;                /* links: 1 when some lane's fd is not INFINITY */
+    int kind;                /* links: LANE_KIND of the three */
 } LaneUnit;
+#define LANE_KIND(pair, fric, stop) ((pair) | (fric) << 1 | (stop) << 3)
 
 typedef struct LaneModel {
     const Vehicle *layout;   /* the rows' indices (any lane's vehicle: they agree) */
@@ -34,6 +36,7 @@ typedef struct LaneModel {
     int ng;                  /* gather terms: ndof * gw, or gstart[ndof] */
     LaneUnit *lu, *tu;       /* link units, tyre units */
     vlane *g;                /* gather coefficients (gpcoef or gcoef) */
+    int tpairs;              /* 1: every tyre unit is a pair */
     int *gso;                /* their slots (gpslot or gslot), times sizeof(vlane) */
     vlane *inv_mass;         /* per DOF (the unpadded gather only) */
     /* the road reads of lanes_road, all lanes at once: each lane's speed and
