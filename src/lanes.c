@@ -31,7 +31,7 @@ LANES_INLINE vlane link_force_v(const LaneUnit *P, int fric, int stop, vlane d, 
         vlane Ff = F + P->fr * tanh_v(dd * P->inv_vmu);
         F = fric == LANE_FRIC_ALL ? Ff : sel(P->fr != 0.0, Ff, F);
     }
-    if (stop) F = sel(d > P->fd, F + P->kbs * (d - P->fd), F);
+    if (stop) F = sel_gt(d, P->fd, F + P->kbs * (d - P->fd), F);
     return F;
 }
 

@@ -42,6 +42,25 @@ VMATH_INLINE vlane sel(vmask m, vlane a, vlane b)
 
 VMATH_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
 
+/* a > b ? x : y, lane by lane, with x and y already computed: written as
+ * a loop over the lanes, which GCC turns into one compare and one blend
+ * (AVX2) or and/andnot/or (SSE2), where sel of a compare's mask costs three
+ * bit operations after the compare (GCC does not see that a mask of all or
+ * no bits is what a blend needs).  vmax: a < b ? b : a, which is maxpd's
+ * own rule (b where either is a NaN is not taken: a NaN a stays a NaN). */
+VMATH_INLINE vlane sel_gt(vlane a, vlane b, vlane x, vlane y)
+{
+    vlane o;
+    for (int l = 0; l < VW; l++) o[l] = a[l] > b[l] ? x[l] : y[l];
+    return o;
+}
+VMATH_INLINE vlane vmax_keep_nan(vlane a, vlane b)
+{
+    vlane o;
+    for (int l = 0; l < VW; l++) o[l] = a[l] < b[l] ? b[l] : a[l];
+    return o;
+}
+
 /* four doubles from memory that need not be aligned, and back */
 VMATH_INLINE vlane vload(const double *p)
 {
@@ -109,7 +128,7 @@ VMATH_INLINE vlane tanh_v(vlane x)
     const vbits *B = tanh_bits();
     vlane a = (vlane)((vbits)x & B[1]);
     vlane y = C[17] * a;
-    y = sel((vmask)(y < C[18]), C[18], y);
+    y = vmax_keep_nan(y, C[18]);   /* y < -40 ? -40 : y */
     vlane e = exp_neg_v(y);
     vlane t = (C[4] - e) / (C[4] + e);
     return (vlane)(((vbits)t & B[1]) | ((vbits)x & B[0]));
