@@ -46,10 +46,10 @@ LANES_INLINE vlane tyre_force_v(const LaneUnit *P, int s, vlane u, vlane ud)
 LANES_INLINE vlane at(const vlane *x, int off) { return *(const vlane *)(const void *)((const char *)x + off); }
 LANES_INLINE vlane *at_w(vlane *x, int off) { return (vlane *)(void *)((char *)x + off); }
 
-/* a link unit's S and R into SR[0], SR[1], its compressions into dl (when
+/* a link unit's S and R into SR[0], SR[1], its compressions into D's rows (when
  * not NULL), with its flags given (constants where the caller knows them) */
 LANES_INLINE void link_unit(const LaneUnit *P, int pair, int fric, int stop, const vlane *q, const vlane *w,
-                            vlane *SR, vlane *dl)
+                            vlane *SR, vlane *D)
 {
     const int *i = P->zq, *ip = P->pq;
     const vlane *c = P->zc, *cp = P->pc;
@@ -58,10 +58,10 @@ LANES_INLINE void link_unit(const LaneUnit *P, int pair, int fric, int stop, con
     vlane p = cp[0] * at(q, ip[0]) + cp[1] * at(q, ip[1]), pd = cp[0] * at(w, ip[0]) + cp[1] * at(w, ip[1]);
     vlane da = z + p, dda = zd + pd, db = z - p, ddb = zd - pd;
     vlane Fa = link_force_v(P, fric, stop, da, dda);
-    if (dl) *at_w(dl, P->eo) = da;
+    if (D) *at_w(D, P->dq[0]) = da;
     if (pair) {
         vlane Fb = link_force_v(P, fric, stop, db, ddb);
-        if (dl) *at_w(dl, P->eo + (int)sizeof(vlane)) = db;
+        if (D) *at_w(D, P->dq[1]) = db;
         SR[0] = Fa + Fb;
         SR[1] = Fa - Fb;
     } else {
@@ -104,13 +104,12 @@ LANES_INLINE void forces(const LaneModel *lm, const LaneRoad *in, const vlane *r
 {
     const Vehicle *v = lm->layout;
     const vlane *q = y, *w = y + v->ndof;
-    vlane dlbuf[VEH_MAXLINK], *dl = D ? dlbuf : NULL;
     const LaneUnit *P = lm->lu, *Pend = P + v->nlunit;
     for (; P < Pend; P++, SR += 2) {
         switch (P->kind) {
-        case LANE_KIND(1, LANE_FRIC_ALL, 1): link_unit(P, 1, LANE_FRIC_ALL, 1, q, w, SR, dl); break;
-        case LANE_KIND(1, 0, 0): link_unit(P, 1, 0, 0, q, w, SR, dl); break;
-        default: link_unit(P, P->pair, P->fric, P->stop, q, w, SR, dl);
+        case LANE_KIND(1, LANE_FRIC_ALL, 1): link_unit(P, 1, LANE_FRIC_ALL, 1, q, w, SR, D); break;
+        case LANE_KIND(1, 0, 0): link_unit(P, 1, 0, 0, q, w, SR, D); break;
+        default: link_unit(P, P->pair, P->fric, P->stop, q, w, SR, D);
         }
     }
     P = lm->tu;
@@ -119,8 +118,6 @@ LANES_INLINE void forces(const LaneModel *lm, const LaneRoad *in, const vlane *r
         for (; P < Pend; P++, SR += 2) tyre_unit(P, 1, q, w, in, SR, FT);
     else
         for (; P < Pend; P++, SR += 2) tyre_unit(P, P->pair, q, w, in, SR, FT);
-    if (D)
-        for (int k = 0; k < v->nsusp; k++) D[k] = dlbuf[v->susp_link[k]];
 }
 
 /* What a stage does with the derivative (w, a) of its state: the RK4
@@ -265,6 +262,21 @@ static void unit_rows(LaneUnit *P, const VehUnit *U)
     P->pair = U->pair;
 }
 
+/* where link units write their compressions: suspension link k's in D's
+ * row k, the other links' in the rows past nsusp (lanes.h) */
+static void link_rows(LaneModel *lm, const Vehicle *v)
+{
+    int row[VEH_MAXLINK], spare = v->nsusp;
+    for (int e = 0; e < v->nlink; e++) row[e] = -1;
+    for (int k = 0; k < v->nsusp; k++) row[v->susp_link[k]] = k;
+    for (int e = 0; e < v->nlink; e++) if (row[e] < 0) row[e] = spare++;
+    for (int k = 0; k < v->nlunit; k++) {
+        const VehUnit *U = &v->lu[k];
+        lm->lu[k].dq[0] = row[U->e] * (int)sizeof(vlane);
+        lm->lu[k].dq[1] = U->pair ? row[U->e + 1] * (int)sizeof(vlane) : 0;
+    }
+}
+
 int lanemodel_init(LaneModel *lm, const Vehicle *layout)
 {
     memset(lm, 0, sizeof *lm);
@@ -285,6 +297,7 @@ int lanemodel_init(LaneModel *lm, const Vehicle *layout)
     lm->gso = (int *)(void *)(lm->rswap + layout->ntunit);
     lm->rswapany = (unsigned char *)(lm->gso + lm->ng);
     for (int k = 0; k < layout->nlunit; k++) unit_rows(&lm->lu[k], &layout->lu[k]);
+    link_rows(lm, layout);
     lm->tpairs = 1;
     for (int k = 0; k < layout->ntunit; k++) {
         unit_rows(&lm->tu[k], &layout->tu[k]);

@@ -24,6 +24,7 @@ typedef struct LaneUnit {
     vlane FS[2], dS[2];
     int zq[4], pq[2];        /* VehUnit's zd, pd, times sizeof(vlane) */
     int eo, pair;            /* VehUnit's e, times sizeof(vlane); 1 for a mirror pair */
+    int dq[2];               /* links: the rows of D for e, e + 1 (lanes_rhs), times sizeof(vlane) */
     int fric;                /* links: 0, or friction in some lanes or all (LANE_FRIC_*) */
     int stop;                /* links: 1 when some lane's fd is not INFINITY */
     int kind;                /* links: LANE_KIND of the three */
@@ -75,7 +76,9 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m);
 void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in);
 void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in);
 
-/* model_rhs_road for every lane; FT and D may be NULL. */
+/* model_rhs_road for every lane; FT and D may be NULL.  D holds nlink rows:
+ * the suspension links' compressions in rows 0 .. nsusp - 1, the rest
+ * overwritten. */
 void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict dy,
                vlane *restrict FT, vlane *restrict D);
 
