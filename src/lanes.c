@@ -82,10 +82,10 @@ LANES_INLINE void tyre_unit(const LaneUnit *P, int pair, const vlane *q, const v
     if (FT) *at_w(FT, t) = Fa;
     vlane Ta = Fa - P->FS[0];
     if (pair) {
-        const int t1 = t + (int)sizeof(vlane);
-        vlane ub = at(in->r, t1) - (z - p), udb = at(in->rd, t1) - (zd - pd);
+        /* element e + 1: the next row (an address offset, not an offset's add) */
+        vlane ub = at(in->r + 1, t) - (z - p), udb = at(in->rd + 1, t) - (zd - pd);
         vlane Fb = tyre_force_v(P, 1, ub, udb);
-        if (FT) *at_w(FT, t1) = Fb;
+        if (FT) *at_w(FT + 1, t) = Fb;
         vlane Tb = Fb - P->FS[1];
         SR[0] = Ta + Tb;
         SR[1] = Ta - Tb;
