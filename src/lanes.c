@@ -170,7 +170,6 @@ LANES_INLINE void gather(const LaneModel *lm, vlane *restrict SR, Stage *S, int 
 {
     const Vehicle *v = lm->layout;
     const int n = v->ndof;
-    SR[v->zslot] = splat(0.0);
     const vlane *g = lm->g;
     const int *s = lm->gso;
     if (v->gw == 3) {
@@ -190,7 +189,8 @@ LANES_INLINE void gather(const LaneModel *lm, vlane *restrict SR, Stage *S, int 
     }
 }
 
-/* SR's rows: S and R of every unit, and the zero slot */
+/* SR's rows: S and R of every unit, and the zero slot after them (zslot,
+ * which the forces never write: set once for every stage) */
 enum { NSR = 2 * (VEH_MAXLINK + VEH_MAXTYRE) + 1 };
 
 LANES_CLONES
@@ -199,6 +199,7 @@ void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y,
 {
     vlane SR[NSR];
     Stage S = { .w = y + lm->layout->ndof, .out = dy };
+    SR[lm->layout->zslot] = splat(0.0);
     forces(lm, in, y, SR, FT, D);
     gather(lm, SR, &S, ST_RHS);
 }
@@ -214,6 +215,7 @@ int lanes_rk4(const LaneModel *lm, const double *hl, const vlane *y, const vlane
 #pragma GCC unroll 4   /* three of the loop's six instructions were its own */
     for (int i = 0; i < N; i++) yt1[i] = y[i] + h2 * k1[i];
     Stage S = { .y = y, .k1 = k1, .a2 = a2, .s = s, .ok = ~(vmask){ 0 } };
+    SR[lm->layout->zslot] = splat(0.0);
     forces(lm, mid, yt1, SR, NULL, NULL);
     S.w = yt1 + n; S.out = yt2; S.h = h2;
     gather(lm, SR, &S, ST_K2);
