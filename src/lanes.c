@@ -15,13 +15,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* the vector types and helpers (sel, splat, exp_neg_v, tanh_v), the AVX2
+/* the vector types and helpers (sel, sel_gt, splat, exp_neg_v, tanh_v), the AVX2
  * clones and the FLT_EVAL_METHOD check: vmath.h */
 #define LANES_CLONES VMATH_CLONES
 #define LANES_INLINE VMATH_INLINE
 
 /* a link's force in every lane: the friction arm where any lane has
- * friction (selected where fr is not 0, unless every lane's is not), the
+ * friction (selected where fr is not 0, unless no lane's fr is 0), the
  * stop's where any lane has a stop (d > fd fails everywhere when every fd is
  * INFINITY, so that select would return F in every lane) */
 LANES_INLINE vlane link_force_v(const LaneUnit *P, int fric, int stop, vlane d, vlane dd)
@@ -95,7 +95,8 @@ LANES_INLINE void tyre_unit(const LaneUnit *P, int pair, const vlane *q, const v
 }
 
 /* model_rhs_road's forces, line for line: S and R of every unit into SR
- * (the link units', then the tyre units', then 0 at the layout's zslot).
+ * (the link units', then the tyre units'; the zero slot after them is set
+ * by the caller).
  * The common kinds of unit have their own code, the flags constants: a
  * paired link with friction in every lane and a stop, one with neither;
  * tyres all in pairs. */

@@ -37,9 +37,9 @@ typedef struct LaneModel {
     int ng;                  /* gather terms: ndof * gw, or gstart[ndof] */
     LaneUnit *lu, *tu;       /* link units, tyre units */
     vlane *g;                /* gather coefficients (gpcoef or gcoef) */
-    int tpairs;              /* 1: every tyre unit is a pair */
     int *gso;                /* their slots (gpslot or gslot), times sizeof(vlane) */
     vlane *inv_mass;         /* per DOF (the unpadded gather only) */
+    int tpairs;              /* 1: every tyre unit is a pair */
     /* the road reads of lanes_road, all lanes at once: each lane's speed and
      * road numbers (lanemodel_set; a lane that reads no road here holds
      * harmless values and is masked off) */

@@ -46,8 +46,8 @@ VMATH_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
  * a loop over the lanes, which GCC turns into one compare and one blend
  * (AVX2) or and/andnot/or (SSE2), where sel of a compare's mask costs three
  * bit operations after the compare (GCC does not see that a mask of all or
- * no bits is what a blend needs).  vmax: a < b ? b : a, which is maxpd's
- * own rule (b where either is a NaN is not taken: a NaN a stays a NaN). */
+ * no bits is what a blend needs).  vmax_keep_nan: a < b ? b : a, maxpd's
+ * own rule (one maxpd), so a NaN a fails the compare and stays a NaN. */
 VMATH_INLINE vlane sel_gt(vlane a, vlane b, vlane x, vlane y)
 {
     vlane o;
