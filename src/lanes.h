@@ -14,12 +14,22 @@
 
 enum { LANES = VW };
 
-/* a unit's numbers (VehUnit's), one per lane */
+/* a unit's numbers (VehUnit's), one per lane, and its layout's rows as
+ * the right-hand side reads them: byte offsets of its terms' coordinates
+ * into q (and w), of its first element into the rows of elements */
+enum { LANE_FRIC_SOME = 1, LANE_FRIC_ALL = 2 };
 typedef struct LaneUnit {
     vlane zc[4], pc[2];
     vlane k, c, fr, inv_vmu, kbs, fd;
     vlane FS[2], dS[2];
+    int zq[4], pq[2];        /* VehUnit's zd, pd, times sizeof(vlane) */
+    int eo, pair;            /* VehUnit's e, times sizeof(vlane); 1 for a mirror pair */
+    int dq[2];               /* links: the rows of D for e, e + 1 (lanes_rhs), times sizeof(vlane) */
+    int fric;                /* links: 0, or friction in some lanes or all (LANE_FRIC_*) */
+    int stop;                /* links: 1 when some lane's fd is not INFINITY */
+    int kind;                /* links: LANE_KIND of the three */
 } LaneUnit;
+#define LANE_KIND(pair, fric, stop) ((pair) | (fric) << 1 | (stop) << 3)
 
 typedef struct LaneModel {
     const Vehicle *layout;   /* the rows' indices (any lane's vehicle: they agree) */
@@ -27,8 +37,9 @@ typedef struct LaneModel {
     int ng;                  /* gather terms: ndof * gw, or gstart[ndof] */
     LaneUnit *lu, *tu;       /* link units, tyre units */
     vlane *g;                /* gather coefficients (gpcoef or gcoef) */
+    int *gso;                /* their slots (gpslot or gslot), times sizeof(vlane) */
     vlane *inv_mass;         /* per DOF (the unpadded gather only) */
-    unsigned char *fric;     /* per link unit: 1 when any lane has friction there */
+    int tpairs;              /* 1: every tyre unit is a pair */
     /* the road reads of lanes_road, all lanes at once: each lane's speed and
      * road numbers (lanemodel_set; a lane that reads no road here holds
      * harmless values and is masked off) */
@@ -65,13 +76,18 @@ void lanemodel_set(LaneModel *lm, int l, const Model *m);
 void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in);
 void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in);
 
-/* model_rhs_road for every lane; FT and D may be NULL. */
+/* model_rhs_road for every lane; FT and D may be NULL.  D holds nlink rows:
+ * the suspension links' compressions in rows 0 .. nsusp - 1, the rest
+ * overwritten. */
 void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y, vlane *restrict dy,
                vlane *restrict FT, vlane *restrict D);
 
 /* One classic RK4 step of length h[l] in every lane, as sim.c's one-run
- * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at t + h/2 and t + h. */
-void lanes_rk4(const LaneModel *lm, const double *h, const vlane *y, const vlane *k1, const LaneRoad *mid,
+ * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at t
+ * + h/2 and t + h; out must not overlap y or k1.  Returns sim_blown of the
+ * new state: bit l set when a coordinate of lane l is past SIM_BLOWUP or not
+ * finite. */
+int lanes_rk4(const LaneModel *lm, const double *h, const vlane *y, const vlane *k1, const LaneRoad *mid,
                const LaneRoad *end, vlane *out);
 
 #endif
