@@ -91,7 +91,7 @@ typedef int v4i __attribute__((vector_size(4 * sizeof(int))));
 
 /* add_chan for channels c..c+3 at a time, branch-free: a lane's select of
  * F or the old min/max is add_chan's "if", the counts add the masks' -1,
- * and the bin index (the overflow row's spare bin when the sample is
+ * and the bin index (the row's spare bin METRICS_HOVER when the sample is
  * counted apart) comes from an in-range double */
 __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double *F, const double *D)
 {

@@ -30,10 +30,16 @@ typedef struct SuspStats {
     double max_compression; /* max dynamic compression, m */
 } SuspStats;
 
-/* a channel's row of the histogram: the bins, then one that takes the
- * samples counted apart (zeros, overflow) and is never read, so that four
- * channels at a time count without a branch */
-#define METRICS_HROW (METRICS_NBINS + 1)
+/* a channel's row of the histogram: the bins, then three spare ones that
+ * the factors never read, so that four channels (or lanes) at a time count
+ * without a branch: METRICS_HOVER takes the samples past the last bin
+ * (metrics.c's vector code: the zeros too), METRICS_HZERO the zeros and
+ * METRICS_HSKIP the entries of lanes that did not sample (metrics_lanes.c,
+ * which takes its runs' zeros and overflows from the first two) */
+#define METRICS_HOVER METRICS_NBINS
+#define METRICS_HZERO (METRICS_NBINS + 1)
+#define METRICS_HSKIP (METRICS_NBINS + 2)
+#define METRICS_HROW (METRICS_NBINS + 3)
 
 /* channels: the tyres, then the axles; the per-channel arrays have npad
  * entries (nchan rounded up to 4, the vector code's groups) */

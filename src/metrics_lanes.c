@@ -1,7 +1,8 @@
 /* metrics_lanes.c — the statistics of the runs in lanes (metrics_lanes.h):
  * metrics_add's operations, lane by lane, on vectors of one value per lane.
  * A lane that does not sample this step is masked: its sums, extremes and
- * counts are selected unchanged, its histogram is not touched.
+ * counts are selected unchanged, its histogram entry is the spare bin
+ * METRICS_HSKIP, which nothing reads.
  *
  * The histogram: a sample's bins (below METRICS_HROW, so uint16_t) are
  * buffered, one store of the four lanes' bins per channel, and counted into
@@ -13,8 +14,10 @@
  * channel's ML_HBUF bins at a time stay on the lines of the range the
  * force covers in that time (paper truck batch: 7-8 % faster than counted
  * at once).  The counts are integers, so the order does not change them:
- * the histogram is the one metrics_add makes, spare bin (the samples
- * counted apart) included. */
+ * the histogram is the one metrics_add makes.  Its spare bins count the
+ * zeros and the overflows as well (their entries METRICS_HZERO and
+ * METRICS_HOVER), so that a sample costs no vector of counts for them: a
+ * run's zeros and overflows while attached are what those bins gained. */
 #include "metrics_lanes.h"
 #include <stdlib.h>
 #include <string.h>
@@ -53,9 +56,21 @@ typedef uint16_t vlane_u16 __attribute__((vector_size(LANES * sizeof(uint16_t)))
 #ifdef ML_AVX2
 #define vmin(f, m) ((vlane)_mm256_min_pd((__m256d)(f), (__m256d)(m)))
 #define vmax(f, m) ((vlane)_mm256_max_pd((__m256d)(f), (__m256d)(m)))
+/* sel in one instruction (the masks are 0 or all bits) */
+#define blend(m, a, b) ((vlane)_mm256_blendv_pd((__m256d)(b), (__m256d)(a), (__m256d)(m)))
+/* the four lanes' bins (integers below 2^16 in doubles) as four uint16_t */
+#define store_bins(p, x) do { \
+        __m128i i32_ = _mm256_cvttpd_epi32((__m256d)(x)); \
+        _mm_storel_epi64((__m128i *)(void *)(p), _mm_packus_epi32(i32_, i32_)); \
+    } while (0)
 #else
 #define vmin(f, m) sel((vlane_mask)((f) < (m)), (f), (m))
 #define vmax(f, m) sel((vlane_mask)((f) > (m)), (f), (m))
+#define blend(m, a, b) sel((m), (a), (b))
+#define store_bins(p, x) do { \
+        vlane_u16 u16_ = __builtin_convertvector(__builtin_convertvector((x), vlane_int), vlane_u16); \
+        memcpy((p), &u16_, sizeof u16_); \
+    } while (0)
 #endif
 
 void metrics_lanes_init(MetricsLanes *ml)
@@ -71,37 +86,34 @@ void metrics_lanes_free(MetricsLanes *ml)
 }
 
 /* count the buffered bins of every attached lane into its run's
- * histogram, channel by channel (the lanes' four rows at a time; plain
+ * histogram, channel by channel, the four lanes' rows at a time (plain
  * code: no vector in it; out of line, once in ML_HBUF samples, so that
- * metrics_lanes_add stays small); the buffer is empty */
+ * metrics_lanes_add stays small); the buffer is empty.  Every entry of an
+ * attached lane is a bin of its row (METRICS_HSKIP when it did not
+ * sample) and every entry of an empty lane is 0, counted into ml->sink,
+ * so none is tested. */
 static __attribute__((noinline)) void hflush(MetricsLanes *ml)
 {
     const int n = ml->hfill, nc = ml->nchan;
     const uint16_t *b = ml->hbuf;
-    if (!ml->hpart) {
-        /* every sample of every lane (all four attached): no ML_HNONE */
-        uint32_t *r0 = ml->m[0]->hist, *r1 = ml->m[1]->hist, *r2 = ml->m[2]->hist, *r3 = ml->m[3]->hist;
-        for (int c = 0; c < nc; c++, b += ML_HSTRIDE) {
-            for (int i = 0; i < n; i++) {
-                r0[b[i * LANES]]++;
-                r1[b[i * LANES + 1]]++;
-                r2[b[i * LANES + 2]]++;
-                r3[b[i * LANES + 3]]++;
-            }
-            r0 += METRICS_HROW; r1 += METRICS_HROW; r2 += METRICS_HROW; r3 += METRICS_HROW;
+    uint32_t *r[LANES];
+    size_t step[LANES];
+    for (int l = 0; l < LANES; l++) {
+        r[l] = ml->m[l] ? ml->m[l]->hist : &ml->sink;
+        step[l] = ml->m[l] ? METRICS_HROW : 0;
+    }
+    uint32_t *r0 = r[0], *r1 = r[1], *r2 = r[2], *r3 = r[3];
+    for (int c = 0; c < nc; c++, b += ML_HSTRIDE) {
+#pragma GCC unroll 2
+        for (const uint16_t *e = b, *end = b + (size_t)n * LANES; e < end; e += LANES) {
+            r0[e[0]]++;
+            r1[e[1]]++;
+            r2[e[2]]++;
+            r3[e[3]]++;
         }
-    } else {
-        for (int l = 0; l < LANES; l++) {
-            if (!ml->m[l]) continue;
-            const uint16_t *bl = b + l;
-            uint32_t *row = ml->m[l]->hist;
-            for (int c = 0; c < nc; c++, bl += ML_HSTRIDE, row += METRICS_HROW)
-                for (int i = 0; i < n; i++)
-                    if (bl[i * LANES] != ML_HNONE) row[bl[i * LANES]]++;
-        }
+        r0 += step[0]; r1 += step[1]; r2 += step[2]; r3 += step[3];
     }
     ml->hfill = 0;
-    ml->hpart = 0;
 }
 
 /* m's channels and axles are the lanes' */
@@ -132,7 +144,6 @@ int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m)
         }
         ml->nchan = m->nchan;
         ml->hfill = 0;
-        ml->hpart = 0;
         ml->ntyre = m->ntyre;
         ml->naxle = m->naxle;
         ml->nsusp = m->nsusp;
@@ -143,22 +154,29 @@ int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m)
     } else if (!fits(ml, m)) {
         return -1;
     }
+    /* the entries buffered so far hold 0 for lane l (empty), to be counted
+     * into the sink, not into m's first bins */
+    if (ml->hfill) hflush(ml);
     for (int c = 0; c < m->nchan; c++) {
+        const uint32_t *row = m->hist + (size_t)c * METRICS_HROW;
         ml->Fs[c][l] = m->Fs[c];
         ml->inv_bin_Fs[c][l] = m->inv_bin_Fs[c];
         ml->sumsq[c][l] = m->sumsq[c];
         ml->min[c][l] = m->min[c];
         ml->max[c][l] = m->max[c];
-        ml->zeros[c][l] = (long long)m->zeros[c];
-        ml->over[c][l] = (long long)m->over[c];
+        ml->hzero0[c][l] = row[METRICS_HZERO];
+        ml->hover0[c][l] = row[METRICS_HOVER];
     }
     for (int k = 0; k < m->nsusp; k++) {
         ml->fd[k][l] = m->fd[k];
         ml->dmax[k][l] = m->dmax[k];
         ml->bump[k][l] = (long long)m->bump[k];
     }
+    ml->n[l] = (long long)m->n;
     ml->m[l] = m;
     ml->nlane++;
+    ml->on |= 1 << l;
+    ml->skip[l] = METRICS_HSKIP;
     return 0;
 }
 
@@ -167,22 +185,51 @@ void metrics_lanes_detach(MetricsLanes *ml, int l)
     Metrics *m = ml->m[l];
     if (!m) return;
     /* every lane's bins: the lanes' entries are side by side, so the next
-     * run in lane l starts on an empty buffer, and lane l's entries stay
-     * ML_HNONE until it is attached again */
+     * run in lane l starts on an empty buffer */
     if (ml->hfill) hflush(ml);
     for (int c = 0; c < m->nchan; c++) {
+        const uint32_t *row = m->hist + (size_t)c * METRICS_HROW;
         m->sumsq[c] = ml->sumsq[c][l];
         m->min[c] = ml->min[c][l];
         m->max[c] = ml->max[c][l];
-        m->zeros[c] = (size_t)ml->zeros[c][l];
-        m->over[c] = (size_t)ml->over[c][l];
+        /* what the spare bins gained here (uint32_t: exact across a wrap) */
+        m->zeros[c] += (uint32_t)(row[METRICS_HZERO] - ml->hzero0[c][l]);
+        m->over[c] += (uint32_t)(row[METRICS_HOVER] - ml->hover0[c][l]);
     }
     for (int k = 0; k < m->nsusp; k++) {
         m->dmax[k] = ml->dmax[k][l];
         m->bump[k] = (size_t)ml->bump[k][l];
     }
+    m->n = (size_t)ml->n[l];
     ml->m[l] = NULL;
     ml->nlane--;
+    ml->on &= ~(1 << l);
+    ml->skip[l] = 0.0;
+}
+
+/* one channel of add: f its values, c its index, hb its entry in the
+ * buffer.  A binned lane's bin from its in-range u; a sample past the last
+ * bin (or NaN) gets METRICS_HOVER, a zero METRICS_HZERO, a lane not
+ * sampling ml->skip's entry: counted by hflush */
+ML_TARGET static inline __attribute__((always_inline)) void chan(MetricsLanes *ml, int c, const vlane *fp,
+                                                                 vlane_mask act, int full, uint16_t *hb)
+{
+    const vlane nb = VMATH_4((double)METRICS_NBINS), hzero = VMATH_4((double)METRICS_HZERO);
+    vlane f = *fp, e = f - ml->Fs[c];
+    if (full) {
+        ml->sumsq[c] += e * e;
+        ml->min[c] = vmin(f, ml->min[c]);
+        ml->max[c] = vmax(f, ml->max[c]);
+    } else {
+        ml->sumsq[c] = blend(act, ml->sumsq[c] + e * e, ml->sumsq[c]);
+        ml->min[c] = blend(act, vmin(f, ml->min[c]), ml->min[c]);
+        ml->max[c] = blend(act, vmax(f, ml->max[c]), ml->max[c]);
+    }
+    vlane_mask zero = (vlane_mask)(f <= 0.0);
+    /* u < nb ? u : nb, NaN u too: metrics_add's "!(u < NBINS)" */
+    vlane bin = blend(zero, hzero, vmin(f * ml->inv_bin_Fs[c], nb));
+    if (!full) bin = blend(act, bin, ml->skip);
+    store_bins(hb, bin);
 }
 
 /* the body of metrics_lanes_add for the lanes in act; full: act is every
@@ -190,60 +237,33 @@ void metrics_lanes_detach(MetricsLanes *ml, int l)
 ML_TARGET static inline __attribute__((always_inline)) void add(MetricsLanes *ml, vlane_mask act, int full,
                                                                 const vlane *FT, const vlane *D)
 {
-    const vlane nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
-    const int nt = ml->ntyre, nc = nt + ml->naxle;
+    const int nt = ml->ntyre, na = ml->naxle, ns = ml->nsusp;
     if (full) act = ~(vlane_mask){ 0 };
-    /* channel 0's next entry in the buffer; a lane not sampling adds ML_HNONE */
+    /* channel 0's next entry in the buffer */
     uint16_t *hb = ml->hbuf + (size_t)ml->hfill * LANES;
-    const vlane_int none = { ML_HNONE, ML_HNONE, ML_HNONE, ML_HNONE }, act32 = __builtin_convertvector(act, vlane_int);
-    if (!full) ml->hpart = 1;
-    for (int l = 0; l < LANES; l++)
-        if (act[l]) ml->m[l]->n++;
-    for (int c = 0; c < nc; c++) {
-        vlane f;
-        if (c < nt) f = FT[c];
-        else {
-            /* the axle's sum as metrics_add's: 0, then each unit in unit order */
-            const int a = c - nt;
-            f = (vlane){ 0 };
-            for (int k = ml->ax0[a]; k < ml->ax0[a + 1]; k++) {
-                int t = ml->axt[k];
-                f += ml->axpair[k] ? FT[t] + FT[t + 1] : FT[t];
-            }
+    ml->n -= act;
+    for (int c = 0; c < nt; c++) chan(ml, c, &FT[c], act, full, hb + (size_t)c * ML_HSTRIDE);
+    for (int a = 0; a < na; a++) {
+        /* the axle's sum as metrics_add's: 0, then each unit in unit order */
+        vlane f = { 0 };
+        for (int k = ml->ax0[a]; k < ml->ax0[a + 1]; k++) {
+            int t = ml->axt[k];
+            f += ml->axpair[k] ? FT[t] + FT[t + 1] : FT[t];
         }
-        vlane e = f - ml->Fs[c];
-        ml->sumsq[c] = sel(act, ml->sumsq[c] + e * e, ml->sumsq[c]);
-        ml->min[c] = sel(act, vmin(f, ml->min[c]), ml->min[c]);
-        ml->max[c] = sel(act, vmax(f, ml->max[c]), ml->max[c]);
-        vlane_mask zero = (vlane_mask)(f <= 0.0);
-        vlane u = f * ml->inv_bin_Fs[c];
-        vlane_mask below = (vlane_mask)(u < nb), bin = below & ~zero & act;
-        ml->zeros[c] -= zero & act;
-        ml->over[c] -= ~below & ~zero & act;
-        /* a binned lane's bin from its in-range u; a sample counted apart
-         * goes to the row's spare bin; buffered, counted by hflush */
-        vlane_int ix = __builtin_convertvector(sel(bin, u, nb), vlane_int);
-        if (!full) ix = (ix & act32) | (none & ~act32);
-        /* the four lanes' bins in one store of four uint16_t (< 2^16: exact) */
-        vlane_u16 ix16 = __builtin_convertvector(ix, vlane_u16);
-        memcpy(hb + (size_t)c * ML_HSTRIDE, &ix16, sizeof ix16);
+        chan(ml, nt + a, &f, act, full, hb + (size_t)(nt + a) * ML_HSTRIDE);
     }
     if (++ml->hfill == ML_HBUF) hflush(ml);
-    for (int k = 0; k < ml->nsusp; k++) {
+    for (int k = 0; k < ns; k++) {
         vlane d = D[k];
         ml->bump[k] -= (vlane_mask)(d > ml->fd[k]) & act;
-        ml->dmax[k] = sel(act, vmax(d, ml->dmax[k]), ml->dmax[k]);
+        ml->dmax[k] = full ? vmax(d, ml->dmax[k]) : blend(act, vmax(d, ml->dmax[k]), ml->dmax[k]);
     }
 }
 
 ML_TARGET void metrics_lanes_add(MetricsLanes *ml, int mask, const vlane *FT, const vlane *D)
 {
-    vlane_mask act;
-    int full = 1;
-    for (int l = 0; l < LANES; l++) {
-        act[l] = (mask >> l & 1) && ml->m[l] ? -1 : 0;
-        full &= act[l] != 0;
-    }
-    if (full) add(ml, act, 1, FT, D);
-    else add(ml, act, 0, FT, D);
+    const vlane_mask bit = { 1, 2, 4, 8 };
+    mask &= ml->on;
+    if (mask == (1 << LANES) - 1) add(ml, bit, 1, FT, D);
+    else add(ml, (vlane_mask)((bit & mask) != 0), 0, FT, D);
 }

@@ -8,10 +8,12 @@
  * exception to "in the same order": the lanes' bins of each channel are
  * buffered and counted into the runs' histograms when the buffer is full or
  * a lane is detached (integer counts, so a histogram is the same in any
- * order; it stays in L1 that way, metrics_lanes.c).  A run's Metrics is
- * therefore complete only once detached: nothing may read it while it is
- * attached (sim_pool.c detaches a run before sim.c reads or feeds it).
- * Plain C, no Lua. */
+ * order; it stays in L1 that way, metrics_lanes.c).  The zeros and the
+ * overflows are counted there too, in the rows' spare bins (metrics.h),
+ * and the samples in a vector: a lane's counts are added to its run's at
+ * detach.  A run's Metrics is therefore complete only once detached:
+ * nothing may read it while it is attached (sim_pool.c detaches a run
+ * before sim.c reads or feeds it).  Plain C, no Lua. */
 #ifndef VRSH_METRICS_LANES_H
 #define VRSH_METRICS_LANES_H
 #include "lanes.h"
@@ -19,7 +21,7 @@
 
 typedef struct MetricsLanes {
     Metrics *m[LANES];             /* each lane's run's statistics; NULL: not here */
-    int nlane;                     /* lanes attached */
+    int nlane, on;                 /* lanes attached; on: bit l set when lane l is */
     /* the plan the lanes share (the first attached run's) */
     int ntyre, naxle, nsusp, nunit;
     int ax0[VEH_MAXTYRE + 1], axt[VEH_MAXTYRE];
@@ -27,17 +29,22 @@ typedef struct MetricsLanes {
     /* per channel (tyres, then axles) and per suspension link */
     vlane Fs[2 * VEH_MAXTYRE], inv_bin_Fs[2 * VEH_MAXTYRE], sumsq[2 * VEH_MAXTYRE];
     vlane min[2 * VEH_MAXTYRE], max[2 * VEH_MAXTYRE];
-    vlane_mask zeros[2 * VEH_MAXTYRE], over[2 * VEH_MAXTYRE];   /* counts, as the masks' -1 add up */
     vlane fd[VEH_MAXLINK], dmax[VEH_MAXLINK];
-    vlane_mask bump[VEH_MAXLINK];
+    vlane_mask bump[VEH_MAXLINK], n;   /* counts, as the masks' -1 add up; n: the samples */
+    /* each lane's row's METRICS_HZERO and METRICS_HOVER at attach (the
+     * zeros and overflows since are their growth) */
+    uint32_t hzero0[2 * VEH_MAXTYRE][LANES], hover0[2 * VEH_MAXTYRE][LANES];
     /* the histogram's bins not yet counted: hfill samples, channel c's
      * at hbuf[c * ML_HSTRIDE ...], each sample's LANES entries side by
-     * side (lane l's bin, or ML_HNONE when lane l did not sample); hpart:
-     * some of them have ML_HNONE (0: every lane sampled every time); hcap:
-     * hbuf's size, in entries, kept from one attached layout to the next */
-    int nchan, hfill, hpart;
+     * side (lane l's bin, or skip[l] when lane l did not sample:
+     * METRICS_HSKIP, 0 for an empty lane, whose entries count into sink);
+     * hcap: hbuf's size, in entries, kept from one attached layout to the
+     * next */
+    int nchan, hfill;
+    vlane skip;
     uint16_t *hbuf;
     size_t hcap;
+    uint32_t sink;
 } MetricsLanes;
 
 /* the samples buffered before they are counted into the histograms:
@@ -48,8 +55,6 @@ typedef struct MetricsLanes {
 /* a channel's buffer plus one cache line, so that the channels' write
  * positions do not fall into the same few sets of L1 */
 #define ML_HSTRIDE ((ML_HBUF + 8) * LANES)
-/* the entry of a lane that did not sample (no bin: bins are < METRICS_HROW) */
-#define ML_HNONE 0xffff
 
 /* every lane empty, no buffer yet: once, before the first attach */
 void metrics_lanes_init(MetricsLanes *ml);
