@@ -89,8 +89,8 @@ static void run_one(SimPool *p, size_t i)
 typedef struct Slot {
     SimRun s;
     size_t job;               /* NONE: idle */
-    int need_k1;              /* k1 not yet counted for the state in the lane */
     int attached;             /* its statistics are in the lanes' (Lanes.ml) */
+    int reads;                /* sim_rk4_reads: 0 when a sample on the grid feeds the statistics alone */
 } Slot;
 
 typedef struct Lanes {
@@ -100,6 +100,9 @@ typedef struct Lanes {
     vlane *y, *yn;            /* the state and the next one: ybuf's two halves, swapped by a step */
     LaneRoad road[2], mid;
     MetricsLanes ml;          /* the runs' statistics while they are here */
+    int busy;                 /* bit l: lane l holds a run */
+    /* each lane's step, its stages' times and the next step's start (0 in an idle lane) */
+    double h[LANES], tm[LANES], te[LANES], tn[LANES];
 } Lanes;
 
 /* the blow-up check of every lane at once (sim_blown): the lanes' states are
@@ -110,6 +113,8 @@ typedef char blown_takes_four_lanes[LANES == 4 ? 1 : -1];
 static void lane_idle(Lanes *w, int l)
 {
     w->slot[l].job = NONE;
+    w->busy &= ~(1 << l);
+    w->h[l] = w->tm[l] = w->te[l] = w->tn[l] = 0.0;
     lanemodel_set(&w->lm, l, NULL);
     for (int i = 0; i < w->lm.layout->nstate; i++) w->y[i][l] = 0.0;
 }
@@ -138,19 +143,59 @@ static void lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
     for (int k = 0; k < sl->s.n; k++) w->y[k][l] = y[k];
     lanes_road_lane(&w->lm, l, sl->s.t, now);
     sl->job = i;
-    sl->need_k1 = 1;
+    sl->reads = sim_rk4_reads(&sl->s);
     sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
+    w->busy |= 1 << l;
+    w->h[l] = sl->s.dt;
+    /* its first k1, which the lanes compute before anything else */
+    sl->s.res->nrhs++;
+}
+
+/* lane l's samples at this step, any but the common one (a sample on the
+ * grid that only the lanes' statistics read: run_lanes' own): need is
+ * sim_rk4_needs, on_grid 1 when metrics_lanes_add has fed its statistics.
+ * 1 when the lane's run has ended. */
+static int lane_samples(SimPool *p, Lanes *w, int l, int need, int on_grid)
+{
+    Slot *sl = &w->slot[l];
+    const int N = sl->s.n, nt = sl->s.ntyre;
+    int over = sl->s.j > sl->s.j1, st = SIM_OK;
+    if (need == SIM_NEED_ANY) {  /* nothing reads it but the statistics, not in the lanes' */
+        metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
+        over = sim_rk4_took(&sl->s);
+    } else if (need) {
+        /* a lane's values are copied out only where the sample reads them */
+        double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+        if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+        if (need & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
+        for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
+        for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
+        if (on_grid) st = sim_rk4_took_sample(&sl->s, y, k1, FT, D, &over);
+        else {
+            /* off the grid or several: sim.c's own loop, on the run's own statistics */
+            if (sl->attached) metrics_lanes_detach(&w->ml, l);
+            st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+            if (sl->attached) sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
+        }
+    }
+    if (st != SIM_OK || over) { lane_end(p, w, l, st); return 1; }
+    return 0;
 }
 
 /* Run class c in lanes until it is spent and its lanes are empty. */
 static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
 {
-    const int N = p->jobs[first].veh->nstate, nt = p->jobs[first].veh->ntyre;
+    const int N = p->jobs[first].veh->nstate, full = (1 << p->lanes) - 1;
     LaneRoad *now = &w->road[0], *end = &w->road[1];
     w->y = w->ybuf[0];
     w->yn = w->ybuf[1];
     /* w->ml: every lane empty since the last class (lane_end detaches) */
-    for (int l = 0; l < LANES; l++) { w->slot[l].job = NONE; w->slot[l].attached = 0; }
+    for (int l = 0; l < LANES; l++) {
+        w->slot[l].job = NONE;
+        w->slot[l].attached = 0;
+        w->h[l] = w->tm[l] = w->te[l] = w->tn[l] = 0.0;
+    }
+    w->busy = 0;
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
     memset(now, 0, sizeof *now);
     memset(end, 0, sizeof *end);
@@ -158,81 +203,67 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
     int spent = 0;
     for (;;) {
         /* fill the free lanes */
-        int busy = 0;
-        for (int l = 0; l < LANES; l++) {
-            while (l < p->lanes && w->slot[l].job == NONE && !spent) {
+        for (int l = 0; l < p->lanes && w->busy != full && !spent; l++) {
+            while (!(w->busy >> l & 1)) {
                 size_t i = next != NONE ? next : take(p, &c);
                 next = NONE;
                 if (i == NONE) { spent = 1; break; }
                 lane_start(p, w, l, i, now);
             }
-            busy += w->slot[l].job != NONE;
         }
+        const int busy = w->busy;
         if (!busy) return;
         lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
-        int freed = 0, need[LANES] = { 0 }, grid = 0;
+        /* grid: the lanes with one sample, on the grid, whose statistics are
+         * the lanes'; fast: those of them that nothing else reads */
+        int need[LANES] = { 0 }, grid = 0, fast = 0, freed = 0;
         for (int l = 0; l < LANES; l++) {
-            Slot *sl = &w->slot[l];
-            if (sl->job == NONE) continue;
-            if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
-            need[l] = sim_rk4_needs(&sl->s);
-            if (need[l] && !(need[l] & SIM_NEED_STEP) && sl->attached) grid |= 1 << l;
+            const Slot *sl = &w->slot[l];
+            if (!(busy >> l & 1)) continue;
+            int when = sim_rk4_when(&sl->s);
+            need[l] = when == SIM_NEED_ANY ? when | sl->reads : when;
+            if (when == SIM_NEED_ANY && sl->attached) {
+                grid |= 1 << l;
+                if (!sl->reads) fast |= 1 << l;
+            }
         }
         /* the statistics of every lane with one sample, on the grid, at once */
         if (grid) metrics_lanes_add(&w->ml, grid, w->FT, w->D);
         for (int l = 0; l < LANES; l++) {
-            Slot *sl = &w->slot[l];
-            if (sl->job == NONE) continue;
-            int over = sl->s.j > sl->s.j1, st = SIM_OK, on_grid = grid >> l & 1;
-            if (need[l] == SIM_NEED_ANY) {  /* the common sample: nothing reads it but the statistics */
-                if (!on_grid)
-                    metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
-                over = sim_rk4_took(&sl->s);
-            } else if (need[l]) {
-                /* a lane's values are copied out only where the sample reads them */
-                double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-                if (need[l] & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-                if (need[l] & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
-                for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
-                for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
-                if (on_grid) st = sim_rk4_took_sample(&sl->s, y, k1, FT, D, &over);
-                else {
-                    /* off the grid or several: sim.c's own loop, on the run's own statistics */
-                    if (sl->attached) metrics_lanes_detach(&w->ml, l);
-                    st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
-                    if (sl->attached) sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
-                }
+            if (!(busy >> l & 1)) continue;
+            if (fast >> l & 1) {   /* the common sample: nothing reads it but the statistics */
+                if (sim_rk4_took(&w->slot[l].s)) { lane_end(p, w, l, SIM_OK); freed = 1; }
+            } else {
+                freed |= lane_samples(p, w, l, need[l], grid >> l & 1);
             }
-            if (st != SIM_OK || over) { lane_end(p, w, l, st); freed = 1; }
         }
         /* a freed lane takes its next run before the others step on */
         if (freed && !spent) continue;
-        double tm[LANES], te[LANES], h[LANES], tn[LANES];
         for (int l = 0; l < LANES; l++) {
             const SimRun *s = &w->slot[l].s;
-            int on = w->slot[l].job != NONE;
-            h[l] = on ? s->dt : 0.0;
-            tm[l] = on ? s->t + 0.5 * s->dt : 0.0;
-            te[l] = on ? s->t + s->dt : 0.0;
-            tn[l] = on ? sim_rk4_next_t(s) : 0.0;
+            if (!(w->busy >> l & 1)) continue;
+            w->tm[l] = s->t + 0.5 * s->dt;
+            w->te[l] = s->t + s->dt;
+            w->tn[l] = sim_rk4_next_t(s);
         }
-        lanes_road(&w->lm, tm, &w->mid);
-        lanes_road(&w->lm, te, end);
-        lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
+        lanes_road(&w->lm, w->tm, &w->mid);
+        lanes_road(&w->lm, w->te, end);
+        lanes_rk4(&w->lm, w->h, w->y, w->k1, &w->mid, end, w->yn);
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
         LaneRoad *sw = now; now = end; end = sw;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
-            if (sl->job == NONE) continue;
-            sl->s.res->nrhs += 3;
+            if (!(w->busy >> l & 1)) continue;
+            SimResult *res = sl->s.res;
+            res->nrhs += 3;
             /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
-            if (tn[l] != te[l]) lanes_road_lane(&w->lm, l, tn[l], now);
+            if (w->tn[l] != w->te[l]) lanes_road_lane(&w->lm, l, w->tn[l], now);
             double y[VEH_MAXSTATE];
             if (bad >> l & 1) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
             int st = sim_rk4_stepped(&sl->s, bad >> l & 1 ? y : NULL);
             if (st != SIM_OK) lane_end(p, w, l, st);
-            else sl->need_k1 = 1;
+            else res->nrhs++;   /* its next k1, which the lanes compute next */
         }
     }
 }

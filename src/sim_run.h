@@ -67,7 +67,9 @@ static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts <
  * all the others): a sample off the grid or more than one; without it the
  * step has one sample, on the grid. */
 enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4, SIM_NEED_STEP = 8 };
-static inline int sim_rk4_needs(const SimRun *s)
+/* sim_rk4_needs' timing alone: 0, SIM_NEED_ANY (one sample, on the grid)
+ * or every bit (SIM_NEED_STEP) */
+static inline int sim_rk4_when(const SimRun *s)
 {
     if (!sim_rk4_due(s)) return 0;
     const double t = s->t, eps = s->eps;
@@ -77,9 +79,19 @@ static inline int sim_rk4_needs(const SimRun *s)
     double next = (double)(s->j + 1) * s->res->out_dt;
     if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
         return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1 | SIM_NEED_STEP;
-    /* one sample on the grid: take_sample reads y for the record and the
-     * sample callback, k1 for the points' accelerations */
-    return SIM_NEED_ANY | (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+    return SIM_NEED_ANY;
+}
+/* what one sample on the grid reads besides FT and D, the same at every
+ * step of a run: take_sample reads y for the record and the sample
+ * callback, k1 for the points' accelerations */
+static inline int sim_rk4_reads(const SimRun *s)
+{
+    return (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+}
+static inline int sim_rk4_needs(const SimRun *s)
+{
+    int when = sim_rk4_when(s);
+    return when == SIM_NEED_ANY ? when | sim_rk4_reads(s) : when;
 }
 /* When sim_rk4_needs is without SIM_NEED_STEP (one sample, on the grid),
  * a caller may feed FT and D to s->met's statistics itself (metrics_add or
