@@ -215,36 +215,49 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         if (!busy) return;
         lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
         /* grid: the lanes with one sample, on the grid, whose statistics are
-         * the lanes'; fast: those of them that nothing else reads */
-        int need[LANES] = { 0 }, grid = 0, fast = 0, freed = 0;
+         * the lanes'; fast: those of them that nothing else reads, taken
+         * here (the statistics are fed below, before any lane ends);
+         * slow: the lanes whose samples lane_samples takes; over: the runs
+         * past their last sample */
+        int need[LANES] = { 0 }, grid = 0, fast = 0, slow = 0, over = 0, freed = 0;
         for (int l = 0; l < LANES; l++) {
-            const Slot *sl = &w->slot[l];
+            Slot *sl = &w->slot[l];
             if (!(busy >> l & 1)) continue;
             int when = sim_rk4_when(&sl->s);
-            need[l] = when == SIM_NEED_ANY ? when | sl->reads : when;
+            if (!when) {
+                over |= (sl->s.j > sl->s.j1) << l;
+                continue;
+            }
             if (when == SIM_NEED_ANY && sl->attached) {
                 grid |= 1 << l;
-                if (!sl->reads) fast |= 1 << l;
+                if (!sl->reads) {
+                    fast |= 1 << l;
+                    over |= sim_rk4_took(&sl->s) << l;
+                    continue;
+                }
             }
+            need[l] = when == SIM_NEED_ANY ? when | sl->reads : when;
+            slow |= 1 << l;
         }
         /* the statistics of every lane with one sample, on the grid, at once */
         if (grid) metrics_lanes_add(&w->ml, grid, w->FT, w->D);
-        for (int l = 0; l < LANES; l++) {
-            if (!(busy >> l & 1)) continue;
-            if (fast >> l & 1) {   /* the common sample: nothing reads it but the statistics */
-                if (sim_rk4_took(&w->slot[l].s)) { lane_end(p, w, l, SIM_OK); freed = 1; }
-            } else {
-                freed |= lane_samples(p, w, l, need[l], grid >> l & 1);
-            }
+        for (int rest = slow | over; rest; rest &= rest - 1) {
+            int l = __builtin_ctz((unsigned)rest);
+            if (over >> l & 1) { lane_end(p, w, l, SIM_OK); freed = 1; }
+            else freed |= lane_samples(p, w, l, need[l], grid >> l & 1);
         }
         /* a freed lane takes its next run before the others step on */
         if (freed && !spent) continue;
+        /* the next step starts at (k+1) dt: the same road as the last
+         * stage's at t + dt unless the two round otherwise */
+        int reread = 0;
         for (int l = 0; l < LANES; l++) {
             const SimRun *s = &w->slot[l].s;
             if (!(w->busy >> l & 1)) continue;
             w->tm[l] = s->t + 0.5 * s->dt;
             w->te[l] = s->t + s->dt;
             w->tn[l] = sim_rk4_next_t(s);
+            reread |= (w->tn[l] != w->te[l]) << l;
         }
         lanes_road(&w->lm, w->tm, &w->mid);
         lanes_road(&w->lm, w->te, end);
@@ -252,13 +265,21 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
         LaneRoad *sw = now; now = end; end = sw;
+        /* lanes that re-read mostly do so together (at dt = 1 ms the four
+         * lanes or none, callgrind), and one lanes_road costs about two
+         * lanes_road_lane: three or more lanes at once (the others' road at
+         * tn = te is the one they have); r2: reread without its lowest lane */
+        int r2 = reread & (reread - 1);
+        if (r2 & (r2 - 1)) lanes_road(&w->lm, w->tn, now);
+        else for (; reread; reread &= reread - 1) {
+            int l = __builtin_ctz((unsigned)reread);
+            lanes_road_lane(&w->lm, l, w->tn[l], now);
+        }
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
             if (!(w->busy >> l & 1)) continue;
             SimResult *res = sl->s.res;
             res->nrhs += 3;
-            /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
-            if (w->tn[l] != w->te[l]) lanes_road_lane(&w->lm, l, w->tn[l], now);
             double y[VEH_MAXSTATE];
             if (bad >> l & 1) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
             int st = sim_rk4_stepped(&sl->s, bad >> l & 1 ? y : NULL);
