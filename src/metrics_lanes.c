@@ -19,6 +19,7 @@
  * METRICS_HOVER), so that a sample costs no vector of counts for them: a
  * run's zeros and overflows while attached are what those bins gained. */
 #include "metrics_lanes.h"
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -151,6 +152,8 @@ int metrics_lanes_attach(MetricsLanes *ml, int l, Metrics *m)
         memcpy(ml->ax0, m->ax0, (size_t)(m->naxle + 1) * sizeof ml->ax0[0]);
         memcpy(ml->axt, m->axt, (size_t)ml->nunit * sizeof ml->axt[0]);
         memcpy(ml->axpair, m->axpair, (size_t)ml->nunit);
+        ml->axpairs = 1;
+        for (int a = 0; a < ml->naxle; a++) ml->axpairs &= ml->ax0[a + 1] == a + 1 && ml->axpair[a];
     } else if (!fits(ml, m)) {
         return -1;
     }
@@ -212,23 +215,26 @@ void metrics_lanes_detach(MetricsLanes *ml, int l)
  * bin (or NaN) gets METRICS_HOVER, a zero METRICS_HZERO, a lane not
  * sampling ml->skip's entry: counted by hflush */
 ML_TARGET static inline __attribute__((always_inline)) void chan(MetricsLanes *ml, int c, const vlane *fp,
-                                                                 vlane_mask act, int full, uint16_t *hb)
+                                                                 vlane_mask act, const vlane *skip, int full,
+                                                                 uint16_t *hb)
 {
     const vlane nb = VMATH_4((double)METRICS_NBINS), hzero = VMATH_4((double)METRICS_HZERO);
-    vlane f = *fp, e = f - ml->Fs[c];
-    if (full) {
-        ml->sumsq[c] += e * e;
-        ml->min[c] = vmin(f, ml->min[c]);
-        ml->max[c] = vmax(f, ml->max[c]);
-    } else {
-        ml->sumsq[c] = blend(act, ml->sumsq[c] + e * e, ml->sumsq[c]);
-        ml->min[c] = blend(act, vmin(f, ml->min[c]), ml->min[c]);
-        ml->max[c] = blend(act, vmax(f, ml->max[c]), ml->max[c]);
+    const vlane inf = VMATH_4(INFINITY);
+    vlane f = *fp, e = f - ml->Fs[c], fmin = f, fmax = f;
+    if (!full) {
+        /* a lane not sampling adds 0 to its sum and meets its extremes with
+         * +-inf: the same sum and extremes, bit for bit */
+        e = (vlane)((vlane_mask)e & act);
+        fmin = blend(act, f, inf);
+        fmax = blend(act, f, -inf);
     }
+    ml->sumsq[c] += e * e;
+    ml->min[c] = vmin(fmin, ml->min[c]);
+    ml->max[c] = vmax(fmax, ml->max[c]);
     vlane_mask zero = (vlane_mask)(f <= 0.0);
     /* u < nb ? u : nb, NaN u too: metrics_add's "!(u < NBINS)" */
     vlane bin = blend(zero, hzero, vmin(f * ml->inv_bin_Fs[c], nb));
-    if (!full) bin = blend(act, bin, ml->skip);
+    if (!full) bin = blend(act, bin, *skip);
     store_bins(hb, bin);
 }
 
@@ -237,26 +243,35 @@ ML_TARGET static inline __attribute__((always_inline)) void chan(MetricsLanes *m
 ML_TARGET static inline __attribute__((always_inline)) void add(MetricsLanes *ml, vlane_mask act, int full,
                                                                 const vlane *FT, const vlane *D)
 {
-    const int nt = ml->ntyre, na = ml->naxle, ns = ml->nsusp;
+    /* in locals: the stores could alias them otherwise */
+    const int nt = ml->ntyre, na = ml->naxle, ns = ml->nsusp, axpairs = ml->axpairs;
+    const vlane skip = ml->skip;
     if (full) act = ~(vlane_mask){ 0 };
     /* channel 0's next entry in the buffer */
     uint16_t *hb = ml->hbuf + (size_t)ml->hfill * LANES;
     ml->n -= act;
-    for (int c = 0; c < nt; c++) chan(ml, c, &FT[c], act, full, hb + (size_t)c * ML_HSTRIDE);
+#pragma GCC unroll 2
+    for (int c = 0; c < nt; c++) chan(ml, c, &FT[c], act, &skip, full, hb + (size_t)c * ML_HSTRIDE);
     for (int a = 0; a < na; a++) {
-        /* the axle's sum as metrics_add's: 0, then each unit in unit order */
+        /* the axle's sum as metrics_add's: 0, then each unit in unit order
+         * (the rule: one pair, without the loop) */
         vlane f = { 0 };
-        for (int k = ml->ax0[a]; k < ml->ax0[a + 1]; k++) {
-            int t = ml->axt[k];
-            f += ml->axpair[k] ? FT[t] + FT[t + 1] : FT[t];
+        if (axpairs) {
+            int t = ml->axt[a];
+            f += FT[t] + FT[t + 1];
+        } else {
+            for (int k = ml->ax0[a]; k < ml->ax0[a + 1]; k++) {
+                int t = ml->axt[k];
+                f += ml->axpair[k] ? FT[t] + FT[t + 1] : FT[t];
+            }
         }
-        chan(ml, nt + a, &f, act, full, hb + (size_t)(nt + a) * ML_HSTRIDE);
+        chan(ml, nt + a, &f, act, &skip, full, hb + (size_t)(nt + a) * ML_HSTRIDE);
     }
     if (++ml->hfill == ML_HBUF) hflush(ml);
     for (int k = 0; k < ns; k++) {
         vlane d = D[k];
         ml->bump[k] -= (vlane_mask)(d > ml->fd[k]) & act;
-        ml->dmax[k] = full ? vmax(d, ml->dmax[k]) : blend(act, vmax(d, ml->dmax[k]), ml->dmax[k]);
+        ml->dmax[k] = vmax(full ? d : blend(act, d, -(vlane)VMATH_4(INFINITY)), ml->dmax[k]);
     }
 }
 

@@ -26,6 +26,7 @@ typedef struct MetricsLanes {
     int ntyre, naxle, nsusp, nunit;
     int ax0[VEH_MAXTYRE + 1], axt[VEH_MAXTYRE];
     unsigned char axpair[VEH_MAXTYRE];
+    int axpairs;                   /* 1: every axle is one pair of tyres (unit a is axle a's) */
     /* per channel (tyres, then axles) and per suspension link */
     vlane Fs[2 * VEH_MAXTYRE], inv_bin_Fs[2 * VEH_MAXTYRE], sumsq[2 * VEH_MAXTYRE];
     vlane min[2 * VEH_MAXTYRE], max[2 * VEH_MAXTYRE];
