@@ -101,8 +101,10 @@ typedef struct Lanes {
     LaneRoad road[2], mid;
     MetricsLanes ml;          /* the runs' statistics while they are here */
     int busy;                 /* bit l: lane l holds a run */
-    /* each lane's step, its stages' times and the next step's start (0 in an idle lane) */
-    double h[LANES], tm[LANES], te[LANES], tn[LANES];
+    /* each lane's k (its run's s->k, as a double) and step dt (0 in an idle
+     * lane); the stages' times of the step, t + dt/2 and t + dt, and the
+     * next step's start (k+1) dt, from them as sim.c's (t = k dt) */
+    vlane kd, dt, tm, te, tn;
 } Lanes;
 
 /* the blow-up check of every lane at once (sim_blown): the lanes' states are
@@ -114,7 +116,7 @@ static void lane_idle(Lanes *w, int l)
 {
     w->slot[l].job = NONE;
     w->busy &= ~(1 << l);
-    w->h[l] = w->tm[l] = w->te[l] = w->tn[l] = 0.0;
+    w->kd[l] = w->dt[l] = 0.0;
     lanemodel_set(&w->lm, l, NULL);
     for (int i = 0; i < w->lm.layout->nstate; i++) w->y[i][l] = 0.0;
 }
@@ -146,7 +148,8 @@ static void lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
     sl->reads = sim_rk4_reads(&sl->s);
     sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
     w->busy |= 1 << l;
-    w->h[l] = sl->s.dt;
+    w->kd[l] = 0.0;     /* sim_rk4_start's k */
+    w->dt[l] = sl->s.dt;
     /* its first k1, which the lanes compute before anything else */
     sl->s.res->nrhs++;
 }
@@ -193,7 +196,7 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
     for (int l = 0; l < LANES; l++) {
         w->slot[l].job = NONE;
         w->slot[l].attached = 0;
-        w->h[l] = w->tm[l] = w->te[l] = w->tn[l] = 0.0;
+        w->kd[l] = w->dt[l] = 0.0;
     }
     w->busy = 0;
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
@@ -248,20 +251,22 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         }
         /* a freed lane takes its next run before the others step on */
         if (freed && !spent) continue;
-        /* the next step starts at (k+1) dt: the same road as the last
-         * stage's at t + dt unless the two round otherwise */
-        int reread = 0;
-        for (int l = 0; l < LANES; l++) {
-            const SimRun *s = &w->slot[l].s;
-            if (!(w->busy >> l & 1)) continue;
-            w->tm[l] = s->t + 0.5 * s->dt;
-            w->te[l] = s->t + s->dt;
-            w->tn[l] = sim_rk4_next_t(s);
-            reread |= (w->tn[l] != w->te[l]) << l;
-        }
-        lanes_road(&w->lm, w->tm, &w->mid);
-        lanes_road(&w->lm, w->te, end);
-        lanes_rk4(&w->lm, w->h, w->y, w->k1, &w->mid, end, w->yn);
+        /* the times of every lane at once, each the value sim.c computes
+         * from its k (an idle lane's: 0); the next step starts at (k+1) dt:
+         * the same road as the last stage's at t + dt unless the two round
+         * otherwise */
+        const vlane t = w->kd * w->dt;
+        w->tm = t + 0.5 * w->dt;
+        w->te = t + w->dt;
+        w->tn = (w->kd + 1.0) * w->dt;
+        const vlane_mask ne = w->tn != w->te;
+        int reread = (int)((ne[0] & 1) | (ne[1] & 2) | (ne[2] & 4) | (ne[3] & 8));
+        const double *dt = (const double *)&w->dt, *tm = (const double *)&w->tm, *te = (const double *)&w->te;
+        const double *tn = (const double *)&w->tn;
+        lanes_road(&w->lm, tm, &w->mid);
+        lanes_road(&w->lm, te, end);
+        lanes_rk4(&w->lm, dt, w->y, w->k1, &w->mid, end, w->yn);
+        w->kd += 1.0;       /* sim_rk4_stepped's k++, below */
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
         LaneRoad *sw = now; now = end; end = sw;
@@ -270,10 +275,10 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
          * lanes_road_lane: three or more lanes at once (the others' road at
          * tn = te is the one they have); r2: reread without its lowest lane */
         int r2 = reread & (reread - 1);
-        if (r2 & (r2 - 1)) lanes_road(&w->lm, w->tn, now);
+        if (r2 & (r2 - 1)) lanes_road(&w->lm, tn, now);
         else for (; reread; reread &= reread - 1) {
             int l = __builtin_ctz((unsigned)reread);
-            lanes_road_lane(&w->lm, l, w->tn[l], now);
+            lanes_road_lane(&w->lm, l, tn[l], now);
         }
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
