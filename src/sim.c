@@ -259,6 +259,7 @@ void sim_rk4_start(SimRun *s, double *y)
     if (s->o->y0) memcpy(y, s->o->y0, (size_t)s->n * sizeof y[0]);
     s->t = 0.0;
     s->k = 0;
+    s->poll = SIM_POLL_EVERY;
     s->j = s->j0;
     s->ts = (double)s->j * s->res->out_dt;
 }

@@ -38,6 +38,7 @@ typedef struct SimRun {
     double t, ts;
     long k;
     size_t j;
+    int poll;                  /* RK4: steps to the next k that is a multiple of SIM_POLL_EVERY */
 } SimRun;
 
 /* Check o against v and r, plan the run and allocate its statistics:
@@ -128,7 +129,10 @@ static inline int sim_rk4_stepped(SimRun *s, const double *y)
     s->t = sim_rk4_next_t(s);
     s->k++;
     s->res->steps++;
-    if (!y && s->k % SIM_POLL_EVERY != 0) return SIM_OK;   /* nothing to check, nothing to poll */
+    /* k % SIM_POLL_EVERY == 0, counted down (cheaper than the division) */
+    int poll = --s->poll == 0;
+    if (poll) s->poll = SIM_POLL_EVERY;
+    if (!y && !poll) return SIM_OK;   /* nothing to check, nothing to poll */
     return sim_stepped(s, s->k, s->t, y);
 }
 
