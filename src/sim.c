@@ -11,6 +11,7 @@
 #include "interrupt.h"
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -141,7 +142,9 @@ static int progress(const SimRun *s, double t)
  * without a branch per coordinate (callgrind: a branch per coordinate cost
  * 290 instructions a step for one paper truck, and GCC's compare of whole
  * vectors on the SSE2 baseline one scalar compare and select per element,
- * 2300 a step for four in lanes) */
+ * 2300 a step for four in lanes).  One compare of the magnitude (the sign
+ * bit cleared) per coordinate: |a| <= SIM_BLOWUP is -SIM_BLOWUP <= a <=
+ * SIM_BLOWUP, false for NaN alike, for one instruction less. */
 #define BLOWN_TAIL(y, i, n, bad) \
     for (; (i) < (n); (i)++) if (!(fabs((y)[i]) <= SIM_BLOWUP)) (bad) |= 1 << ((i) & 3)
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
@@ -150,13 +153,24 @@ __attribute__((target("avx2"))) static int blown_avx2(const double *y, size_t n)
 {
     typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
     typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));
-    v4m ok = ~(v4m){ 0 };
+    const v4m mag = { INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX };
+    v4m ok = ~(v4m){ 0 }, ok2 = ok;
     size_t i = 0;
+    /* two vectors a turn, unrolled: a quarter of the loop's own instructions */
+#pragma GCC unroll 2
+    for (; i + 8 <= n; i += 8) {
+        v4d a, b;
+        memcpy(&a, y + i, sizeof a);
+        memcpy(&b, y + i + 4, sizeof b);
+        ok &= (v4m)((v4d)((v4m)a & mag) <= SIM_BLOWUP);
+        ok2 &= (v4m)((v4d)((v4m)b & mag) <= SIM_BLOWUP);
+    }
     for (; i + 4 <= n; i += 4) {
         v4d a;
         memcpy(&a, y + i, sizeof a);
-        ok &= (v4m)(a >= -SIM_BLOWUP) & (v4m)(a <= SIM_BLOWUP);
+        ok &= (v4m)((v4d)((v4m)a & mag) <= SIM_BLOWUP);
     }
+    ok &= ok2;
     int bad = 0;
     for (int l = 0; l < 4; l++) bad |= (ok[l] == 0) << l;
     BLOWN_TAIL(y, i, n, bad);
@@ -172,12 +186,12 @@ int sim_blown(const double *y, size_t n)
     size_t i = 0;
     int bad = 0;
 #ifdef __SSE2__
-    const __m128d lo = _mm_set1_pd(-SIM_BLOWUP), hi = _mm_set1_pd(SIM_BLOWUP);
-    __m128d ok0 = _mm_cmpeq_pd(lo, lo), ok1 = ok0;     /* positions 0, 1 and 2, 3 mod 4 */
+    const __m128d mag = _mm_castsi128_pd(_mm_set1_epi64x(INT64_MAX)), hi = _mm_set1_pd(SIM_BLOWUP);
+    __m128d ok0 = _mm_cmpeq_pd(hi, hi), ok1 = ok0;     /* positions 0, 1 and 2, 3 mod 4 */
     for (; i + 4 <= n; i += 4) {
         __m128d a = _mm_loadu_pd(y + i), b = _mm_loadu_pd(y + i + 2);
-        ok0 = _mm_and_pd(ok0, _mm_and_pd(_mm_cmpge_pd(a, lo), _mm_cmple_pd(a, hi)));
-        ok1 = _mm_and_pd(ok1, _mm_and_pd(_mm_cmpge_pd(b, lo), _mm_cmple_pd(b, hi)));
+        ok0 = _mm_and_pd(ok0, _mm_cmple_pd(_mm_and_pd(a, mag), hi));
+        ok1 = _mm_and_pd(ok1, _mm_cmple_pd(_mm_and_pd(b, mag), hi));
     }
     bad = ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
 #endif
