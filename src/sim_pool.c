@@ -261,11 +261,11 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         w->tn = (w->kd + 1.0) * w->dt;
         const vlane_mask ne = w->tn != w->te;
         int reread = (int)((ne[0] & 1) | (ne[1] & 2) | (ne[2] & 4) | (ne[3] & 8));
-        const double *dt = (const double *)&w->dt, *tm = (const double *)&w->tm, *te = (const double *)&w->te;
+        const double *h = (const double *)&w->dt, *tm = (const double *)&w->tm, *te = (const double *)&w->te;
         const double *tn = (const double *)&w->tn;
         lanes_road(&w->lm, tm, &w->mid);
         lanes_road(&w->lm, te, end);
-        lanes_rk4(&w->lm, dt, w->y, w->k1, &w->mid, end, w->yn);
+        lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
         w->kd += 1.0;       /* sim_rk4_stepped's k++, below */
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
