@@ -1,8 +1,8 @@
 /* metrics_lanes.c — the statistics of the runs in lanes (metrics_lanes.h):
  * metrics_add's operations, lane by lane, on vectors of one value per lane.
- * A lane that does not sample this step is masked: its sums, extremes and
- * counts are selected unchanged, its histogram entry is the spare bin
- * METRICS_HSKIP, which nothing reads.
+ * A lane that does not sample this step is masked: it adds 0 to its sums
+ * and counts, meets its extremes with -inf and +inf (the same bits), and
+ * its histogram entry is the spare bin METRICS_HSKIP, which nothing reads.
  *
  * The histogram: a sample's bins (below METRICS_HROW, so uint16_t) are
  * buffered, one store of the four lanes' bins per channel, and counted into
