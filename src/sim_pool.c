@@ -266,7 +266,7 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         lanes_road(&w->lm, tm, &w->mid);
         lanes_road(&w->lm, te, end);
         lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
-        w->kd += 1.0;       /* sim_rk4_stepped's k++, below */
+        w->kd += 1.0;       /* sim_rk4_stepped_to's k++, below */
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         int bad = sim_blown((const double *)w->y, (size_t)N * LANES);
         LaneRoad *sw = now; now = end; end = sw;
@@ -287,7 +287,7 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             res->nrhs += 3;
             double y[VEH_MAXSTATE];
             if (bad >> l & 1) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-            int st = sim_rk4_stepped(&sl->s, bad >> l & 1 ? y : NULL);
+            int st = sim_rk4_stepped_to(&sl->s, tn[l], bad >> l & 1 ? y : NULL);
             if (st != SIM_OK) lane_end(p, w, l, st);
             else res->nrhs++;   /* its next k1, which the lanes compute next */
         }

@@ -123,10 +123,11 @@ int sim_blown(const double *y, size_t n);
  * callback */
 int sim_stepped(SimRun *s, long steps, double t, const double *y);
 /* y NULL: the caller has checked that every coordinate is finite and within
- * the blow-up limit */
-static inline int sim_rk4_stepped(SimRun *s, const double *y)
+ * the blow-up limit.  sim_rk4_stepped_to: the same, tn being
+ * sim_rk4_next_t(s) as the caller has it already (sim_pool.c's lanes) */
+static inline int sim_rk4_stepped_to(SimRun *s, double tn, const double *y)
 {
-    s->t = sim_rk4_next_t(s);
+    s->t = tn;
     s->k++;
     s->res->steps++;
     /* k % SIM_POLL_EVERY == 0, counted down (cheaper than the division) */
@@ -135,5 +136,6 @@ static inline int sim_rk4_stepped(SimRun *s, const double *y)
     if (!y && !poll) return SIM_OK;   /* nothing to check, nothing to poll */
     return sim_stepped(s, s->k, s->t, y);
 }
+static inline int sim_rk4_stepped(SimRun *s, const double *y) { return sim_rk4_stepped_to(s, sim_rk4_next_t(s), y); }
 
 #endif
