@@ -105,7 +105,7 @@ static __attribute__((noinline)) void hflush(MetricsLanes *ml)
     }
     uint32_t *r0 = r[0], *r1 = r[1], *r2 = r[2], *r3 = r[3];
     for (int c = 0; c < nc; c++, b += ML_HSTRIDE) {
-#pragma GCC unroll 2
+#pragma GCC unroll 4
         for (const uint16_t *e = b, *end = b + (size_t)n * LANES; e < end; e += LANES) {
             r0[e[0]]++;
             r1[e[1]]++;
