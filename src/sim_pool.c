@@ -89,8 +89,8 @@ static void run_one(SimPool *p, size_t i)
 typedef struct Slot {
     SimRun s;
     size_t job;               /* NONE: idle */
-    int need_k1;              /* k1 not yet counted for the state in the lane */
     int attached;             /* its statistics are in the lanes' (Lanes.ml) */
+    int reads;                /* sim_rk4_reads: 0 when a sample on the grid feeds the statistics alone */
 } Slot;
 
 typedef struct Lanes {
@@ -100,11 +100,18 @@ typedef struct Lanes {
     vlane *y, *yn;            /* the state and the next one: ybuf's two halves, swapped by a step */
     LaneRoad road[2], mid;
     MetricsLanes ml;          /* the runs' statistics while they are here */
+    int busy;                 /* bit l: lane l holds a run */
+    /* each lane's k (its run's s->k, as a double) and step dt (0 in an idle
+     * lane); the stages' times of the step, t + dt/2 and t + dt, and the
+     * next step's start (k+1) dt, from them as sim.c's (t = k dt) */
+    vlane kd, dt, tm, te, tn;
 } Lanes;
 
 static void lane_idle(Lanes *w, int l)
 {
     w->slot[l].job = NONE;
+    w->busy &= ~(1 << l);
+    w->kd[l] = w->dt[l] = 0.0;
     lanemodel_set(&w->lm, l, NULL);
     for (int i = 0; i < w->lm.layout->nstate; i++) w->y[i][l] = 0.0;
 }
@@ -133,19 +140,60 @@ static void lane_start(SimPool *p, Lanes *w, int l, size_t i, LaneRoad *now)
     for (int k = 0; k < sl->s.n; k++) w->y[k][l] = y[k];
     lanes_road_lane(&w->lm, l, sl->s.t, now);
     sl->job = i;
-    sl->need_k1 = 1;
+    sl->reads = sim_rk4_reads(&sl->s);
     sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
+    w->busy |= 1 << l;
+    w->kd[l] = 0.0;     /* sim_rk4_start's k */
+    w->dt[l] = sl->s.dt;
+    /* its first k1, which the lanes compute before anything else */
+    sl->s.res->nrhs++;
+}
+
+/* lane l's samples at this step, any but the common one (a sample on the
+ * grid that only the lanes' statistics read: run_lanes' own): need is
+ * sim_rk4_needs, on_grid 1 when metrics_lanes_add has fed its statistics.
+ * 1 when the lane's run has ended. */
+static int lane_samples(SimPool *p, Lanes *w, int l, int need, int on_grid)
+{
+    Slot *sl = &w->slot[l];
+    const int N = sl->s.n, nt = sl->s.ntyre;
+    int over = sl->s.j > sl->s.j1, st = SIM_OK;
+    if (need == SIM_NEED_ANY) {  /* nothing reads it but the statistics, not in the lanes' */
+        metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
+        over = sim_rk4_took(&sl->s);
+    } else if (need) {
+        /* a lane's values are copied out only where the sample reads them */
+        double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+        if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
+        if (need & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
+        for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
+        for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
+        if (on_grid) st = sim_rk4_took_sample(&sl->s, y, k1, FT, D, &over);
+        else {
+            /* off the grid or several: sim.c's own loop, on the run's own statistics */
+            if (sl->attached) metrics_lanes_detach(&w->ml, l);
+            st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
+            if (sl->attached) sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
+        }
+    }
+    if (st != SIM_OK || over) { lane_end(p, w, l, st); return 1; }
+    return 0;
 }
 
 /* Run class c in lanes until it is spent and its lanes are empty. */
 static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
 {
-    const int N = p->jobs[first].veh->nstate, nt = p->jobs[first].veh->ntyre;
+    const int N = p->jobs[first].veh->nstate, full = (1 << p->lanes) - 1;
     LaneRoad *now = &w->road[0], *end = &w->road[1];
     w->y = w->ybuf[0];
     w->yn = w->ybuf[1];
     /* w->ml: every lane empty since the last class (lane_end detaches) */
-    for (int l = 0; l < LANES; l++) { w->slot[l].job = NONE; w->slot[l].attached = 0; }
+    for (int l = 0; l < LANES; l++) {
+        w->slot[l].job = NONE;
+        w->slot[l].attached = 0;
+        w->kd[l] = w->dt[l] = 0.0;
+    }
+    w->busy = 0;
     for (int i = 0; i < N; i++) w->y[i] = (vlane){ 0 };
     memset(now, 0, sizeof *now);
     memset(end, 0, sizeof *end);
@@ -153,81 +201,90 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
     int spent = 0;
     for (;;) {
         /* fill the free lanes */
-        int busy = 0;
-        for (int l = 0; l < LANES; l++) {
-            while (l < p->lanes && w->slot[l].job == NONE && !spent) {
+        for (int l = 0; l < p->lanes && w->busy != full && !spent; l++) {
+            while (!(w->busy >> l & 1)) {
                 size_t i = next != NONE ? next : take(p, &c);
                 next = NONE;
                 if (i == NONE) { spent = 1; break; }
                 lane_start(p, w, l, i, now);
             }
-            busy += w->slot[l].job != NONE;
         }
+        const int busy = w->busy;
         if (!busy) return;
         lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
-        int freed = 0, need[LANES] = { 0 }, grid = 0;
+        /* grid: the lanes with one sample, on the grid, whose statistics are
+         * the lanes'; fast: those of them that nothing else reads, taken
+         * here (the statistics are fed below, before any lane ends);
+         * slow: the lanes whose samples lane_samples takes; over: the runs
+         * past their last sample */
+        int need[LANES] = { 0 }, grid = 0, fast = 0, slow = 0, over = 0, freed = 0;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
-            if (sl->job == NONE) continue;
-            if (sl->need_k1) { sl->s.res->nrhs++; sl->need_k1 = 0; }
-            need[l] = sim_rk4_needs(&sl->s);
-            if (need[l] && !(need[l] & SIM_NEED_STEP) && sl->attached) grid |= 1 << l;
+            if (!(busy >> l & 1)) continue;
+            int when = sim_rk4_when(&sl->s);
+            if (!when) {
+                over |= (sl->s.j > sl->s.j1) << l;
+                continue;
+            }
+            if (when == SIM_NEED_ANY && sl->attached) {
+                grid |= 1 << l;
+                if (!sl->reads) {
+                    fast |= 1 << l;
+                    over |= sim_rk4_took(&sl->s) << l;
+                    continue;
+                }
+            }
+            need[l] = when == SIM_NEED_ANY ? when | sl->reads : when;
+            slow |= 1 << l;
         }
         /* the statistics of every lane with one sample, on the grid, at once */
         if (grid) metrics_lanes_add(&w->ml, grid, w->FT, w->D);
-        for (int l = 0; l < LANES; l++) {
-            Slot *sl = &w->slot[l];
-            if (sl->job == NONE) continue;
-            int over = sl->s.j > sl->s.j1, st = SIM_OK, on_grid = grid >> l & 1;
-            if (need[l] == SIM_NEED_ANY) {  /* the common sample: nothing reads it but the statistics */
-                if (!on_grid)
-                    metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
-                over = sim_rk4_took(&sl->s);
-            } else if (need[l]) {
-                /* a lane's values are copied out only where the sample reads them */
-                double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
-                if (need[l] & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-                if (need[l] & SIM_NEED_K1) for (int i = 0; i < N; i++) k1[i] = w->k1[i][l];
-                for (int k = 0; k < nt; k++) FT[k] = w->FT[k][l];
-                for (int k = 0; k < sl->s.nsusp; k++) D[k] = w->D[k][l];
-                if (on_grid) st = sim_rk4_took_sample(&sl->s, y, k1, FT, D, &over);
-                else {
-                    /* off the grid or several: sim.c's own loop, on the run's own statistics */
-                    if (sl->attached) metrics_lanes_detach(&w->ml, l);
-                    st = sim_rk4_samples(&sl->s, y, k1, FT, D, &over);
-                    if (sl->attached) sl->attached = metrics_lanes_attach(&w->ml, l, &sl->s.met) == 0;
-                }
-            }
-            if (st != SIM_OK || over) { lane_end(p, w, l, st); freed = 1; }
+        for (int rest = slow | over; rest; rest &= rest - 1) {
+            int l = __builtin_ctz((unsigned)rest);
+            if (over >> l & 1) { lane_end(p, w, l, SIM_OK); freed = 1; }
+            else freed |= lane_samples(p, w, l, need[l], grid >> l & 1);
         }
         /* a freed lane takes its next run before the others step on */
         if (freed && !spent) continue;
-        double tm[LANES], te[LANES], h[LANES], tn[LANES];
-        for (int l = 0; l < LANES; l++) {
-            const SimRun *s = &w->slot[l].s;
-            int on = w->slot[l].job != NONE;
-            h[l] = on ? s->dt : 0.0;
-            tm[l] = on ? s->t + 0.5 * s->dt : 0.0;
-            te[l] = on ? s->t + s->dt : 0.0;
-            tn[l] = on ? sim_rk4_next_t(s) : 0.0;
-        }
+        /* the times of every lane at once, each the value sim.c computes
+         * from its k (an idle lane's: 0); the next step starts at (k+1) dt:
+         * the same road as the last stage's at t + dt unless the two round
+         * otherwise */
+        const vlane t = w->kd * w->dt;
+        w->tm = t + 0.5 * w->dt;
+        w->te = t + w->dt;
+        w->tn = (w->kd + 1.0) * w->dt;
+        const vlane_mask ne = w->tn != w->te;
+        int reread = (int)((ne[0] & 1) | (ne[1] & 2) | (ne[2] & 4) | (ne[3] & 8));
+        const double *h = (const double *)&w->dt, *tm = (const double *)&w->tm, *te = (const double *)&w->te;
+        const double *tn = (const double *)&w->tn;
         lanes_road(&w->lm, tm, &w->mid);
         lanes_road(&w->lm, te, end);
         /* bit l of bad: lane l's new state fails sim_blown */
         int bad = lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
+        w->kd += 1.0;       /* sim_rk4_stepped_to's k++, below */
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         LaneRoad *sw = now; now = end; end = sw;
+        /* lanes that re-read mostly do so together (at dt = 1 ms the four
+         * lanes or none, callgrind), and one lanes_road costs about two
+         * lanes_road_lane: three or more lanes at once (the others' road at
+         * tn = te is the one they have); r2: reread without its lowest lane */
+        int r2 = reread & (reread - 1);
+        if (r2 & (r2 - 1)) lanes_road(&w->lm, tn, now);
+        else for (; reread; reread &= reread - 1) {
+            int l = __builtin_ctz((unsigned)reread);
+            lanes_road_lane(&w->lm, l, tn[l], now);
+        }
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
-            if (sl->job == NONE) continue;
-            sl->s.res->nrhs += 3;
-            /* the next step starts at (k+1) dt: the same road unless t + dt rounds otherwise */
-            if (tn[l] != te[l]) lanes_road_lane(&w->lm, l, tn[l], now);
+            if (!(w->busy >> l & 1)) continue;
+            SimResult *res = sl->s.res;
+            res->nrhs += 3;
             double y[VEH_MAXSTATE];
             if (bad >> l & 1) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
-            int st = sim_rk4_stepped(&sl->s, bad >> l & 1 ? y : NULL);
+            int st = sim_rk4_stepped_to(&sl->s, tn[l], bad >> l & 1 ? y : NULL);
             if (st != SIM_OK) lane_end(p, w, l, st);
-            else sl->need_k1 = 1;
+            else res->nrhs++;   /* its next k1, which the lanes compute next */
         }
     }
 }

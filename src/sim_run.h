@@ -38,6 +38,7 @@ typedef struct SimRun {
     double t, ts;
     long k;
     size_t j;
+    int poll;                  /* RK4: steps to the next k that is a multiple of SIM_POLL_EVERY */
 } SimRun;
 
 /* Check o against v and r, plan the run and allocate its statistics:
@@ -67,7 +68,9 @@ static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts <
  * all the others): a sample off the grid or more than one; without it the
  * step has one sample, on the grid. */
 enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4, SIM_NEED_STEP = 8 };
-static inline int sim_rk4_needs(const SimRun *s)
+/* sim_rk4_needs' timing alone: 0, SIM_NEED_ANY (one sample, on the grid)
+ * or every bit (SIM_NEED_STEP) */
+static inline int sim_rk4_when(const SimRun *s)
 {
     if (!sim_rk4_due(s)) return 0;
     const double t = s->t, eps = s->eps;
@@ -77,9 +80,19 @@ static inline int sim_rk4_needs(const SimRun *s)
     double next = (double)(s->j + 1) * s->res->out_dt;
     if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
         return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1 | SIM_NEED_STEP;
-    /* one sample on the grid: take_sample reads y for the record and the
-     * sample callback, k1 for the points' accelerations */
-    return SIM_NEED_ANY | (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+    return SIM_NEED_ANY;
+}
+/* what one sample on the grid reads besides FT and D, the same at every
+ * step of a run: take_sample reads y for the record and the sample
+ * callback, k1 for the points' accelerations */
+static inline int sim_rk4_reads(const SimRun *s)
+{
+    return (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+}
+static inline int sim_rk4_needs(const SimRun *s)
+{
+    int when = sim_rk4_when(s);
+    return when == SIM_NEED_ANY ? when | sim_rk4_reads(s) : when;
 }
 /* When sim_rk4_needs is without SIM_NEED_STEP (one sample, on the grid),
  * a caller may feed FT and D to s->met's statistics itself (metrics_add or
@@ -110,14 +123,19 @@ int sim_blown(const double *y, size_t n);
  * callback */
 int sim_stepped(SimRun *s, long steps, double t, const double *y);
 /* y NULL: the caller has checked that every coordinate is finite and within
- * the blow-up limit */
-static inline int sim_rk4_stepped(SimRun *s, const double *y)
+ * the blow-up limit.  sim_rk4_stepped_to: the same, tn being
+ * sim_rk4_next_t(s) as the caller has it already (sim_pool.c's lanes) */
+static inline int sim_rk4_stepped_to(SimRun *s, double tn, const double *y)
 {
-    s->t = sim_rk4_next_t(s);
+    s->t = tn;
     s->k++;
     s->res->steps++;
-    if (!y && s->k % SIM_POLL_EVERY != 0) return SIM_OK;   /* nothing to check, nothing to poll */
+    /* k % SIM_POLL_EVERY == 0, counted down (cheaper than the division) */
+    int poll = --s->poll == 0;
+    if (poll) s->poll = SIM_POLL_EVERY;
+    if (!y && !poll) return SIM_OK;   /* nothing to check, nothing to poll */
     return sim_stepped(s, s->k, s->t, y);
 }
+static inline int sim_rk4_stepped(SimRun *s, const double *y) { return sim_rk4_stepped_to(s, sim_rk4_next_t(s), y); }
 
 #endif
