@@ -168,10 +168,10 @@ VMATH_INLINE vlane link_force(const VehGroup *G, vlane d, vlane dd, vlane th)
     vlane F = vload(G->k) * d + vload(G->c) * dd;
     if (G->fric) {
         vlane fr = vload(G->fr);
-        F = sel(fr != 0.0, F + fr * th, F);
+        F = sel_ne0(fr, F + fr * th, F);
     }
     vlane fd = vload(G->fd);
-    return sel(d > fd, F + vload(G->kbs) * (d - fd), F);
+    return sel_gt(d, fd, F + vload(G->kbs) * (d - fd), F);
 }
 
 /* the total forces of a group's tyres s (0: e, 1: e + 1) on the road

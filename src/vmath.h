@@ -42,7 +42,7 @@ VMATH_INLINE vlane sel(vmask m, vlane a, vlane b)
 
 VMATH_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
 
-/* a > b ? x : y, lane by lane, with x and y already computed: written as
+/* a > b ? x : y (sel_gt) and a != 0 ? x : y (sel_ne0), lane by lane, with x and y already computed: written as
  * a loop over the lanes, which GCC turns into one compare and one blend
  * (AVX2) or and/andnot/or (SSE2), where sel of a compare's mask costs three
  * bit operations after the compare (GCC does not see that a mask of all or
@@ -52,6 +52,12 @@ VMATH_INLINE vlane sel_gt(vlane a, vlane b, vlane x, vlane y)
 {
     vlane o;
     for (int l = 0; l < VW; l++) o[l] = a[l] > b[l] ? x[l] : y[l];
+    return o;
+}
+VMATH_INLINE vlane sel_ne0(vlane a, vlane x, vlane y)
+{
+    vlane o;
+    for (int l = 0; l < VW; l++) o[l] = a[l] != 0.0 ? x[l] : y[l];
     return o;
 }
 VMATH_INLINE vlane vmax_keep_nan(vlane a, vlane b)
