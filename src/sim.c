@@ -224,38 +224,58 @@ int sim_stepped(SimRun *s, long steps, double t, const double *y)
 }
 
 /* RK4's combinations, element by element, four at a time in a vector (the
- * same operation on each element as one at a time, so the same values; the
- * AVX2 clone where the CPU has it): out = y + a k, and the final weighted sum */
+ * same operation on each element as one at a time, so the same values):
+ * out = y + a k, and the final weighted sum.  Inlined into rk4_step_road's
+ * clones (AVX2 where the CPU has it), loops unrolled by two: a call and the
+ * loop's own count were a fifth of them (callgrind). */
 VMATH_INLINE vlane ld(const double *p) { vlane v; memcpy(&v, p, sizeof v); return v; }
 VMATH_INLINE void st(double *p, vlane v) { memcpy(p, &v, sizeof v); }
 
-VMATH_CLONES static void rk4_stage(int N, double a, const double *restrict y, const double *restrict k,
-                                   double *restrict out)
+VMATH_INLINE void rk4_stage(int N, double a, const double *restrict y, const double *restrict k,
+                            double *restrict out)
 {
     int i = 0;
+#pragma GCC unroll 2
     for (; i + VW <= N; i += VW) st(out + i, ld(y + i) + a * ld(k + i));
     for (; i < N; i++) out[i] = y[i] + a * k[i];
 }
 
-VMATH_CLONES static void rk4_sum(int N, double h6, const double *restrict y, const double *restrict k1,
-                                 const double *restrict k2, const double *restrict k3, const double *restrict k4,
-                                 double *restrict out)
+/* the weighted sum, and in the same pass sim_blown's truth on it: non-zero
+ * when a coordinate of out fails |x| <= SIM_BLOWUP (past it, or NaN).  A
+ * lane's flag keeps the first failing magnitude (> SIM_BLOWUP or NaN,
+ * never 0), written as sel_gt is, a compare and a blend per vector */
+VMATH_INLINE int rk4_sum(int N, double h6, const double *restrict y, const double *restrict k1,
+                         const double *restrict k2, const double *restrict k3, const double *restrict k4,
+                         double *restrict out)
 {
-    int i = 0;
-    for (; i + VW <= N; i += VW)
-        st(out + i, ld(y + i) + h6 * (ld(k1 + i) + 2.0 * (ld(k2 + i) + ld(k3 + i)) + ld(k4 + i)));
-    for (; i < N; i++) out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    const vbits mag = VMATH_4(0x7fffffffffffffffULL);
+    vlane bad = splat(0.0);
+    int i = 0, any = 0;
+#pragma GCC unroll 2
+    for (; i + VW <= N; i += VW) {
+        vlane o = ld(y + i) + h6 * (ld(k1 + i) + 2.0 * (ld(k2 + i) + ld(k3 + i)) + ld(k4 + i));
+        st(out + i, o);
+        vlane a = (vlane)((vbits)o & mag);
+        for (int l = 0; l < VW; l++) bad[l] = a[l] <= SIM_BLOWUP ? bad[l] : a[l];
+    }
+    for (; i < N; i++) {
+        out[i] = y[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        any |= !(fabs(out[i]) <= SIM_BLOWUP);
+    }
+    for (int l = 0; l < VW; l++) any |= bad[l] != 0.0;
+    return any;
 }
 
 /* one classic RK4 step of length h from y with k1 = f(t, y) given;
  * mid and end: the road at t + h/2 and t + h (the two midpoint stages share
- * one road evaluation, and the last stage's is the next step's first) */
-static void rk4_step_road(SimRun *s, double h, const double *y, const double *k1,
-                          const ModelRoad *mid, const ModelRoad *end, double *out)
+ * one road evaluation, and the last stage's is the next step's first).
+ * Non-zero when sim_blown would find a bad coordinate in out. */
+VMATH_CLONES static int rk4_step_road(SimRun *s, double h, const double *y, const double *k1,
+                                      const ModelRoad *mid, const ModelRoad *end, double *out)
 {
     const int N = s->n;
     double yt[VEH_MAXSTATE], k2[VEH_MAXSTATE], k3[VEH_MAXSTATE], k4[VEH_MAXSTATE];
-    if (N <= 0 || N > VEH_MAXSTATE) return;     /* never: a vehicle has 2..VEH_MAXSTATE states */
+    if (N <= 0 || N > VEH_MAXSTATE) return 0;     /* never: a vehicle has 2..VEH_MAXSTATE states */
     const Model *m = &s->m;
     rk4_stage(N, 0.5 * h, y, k1, yt);
     model_rhs_road(m, mid, yt, k2, NULL, NULL);
@@ -263,8 +283,8 @@ static void rk4_step_road(SimRun *s, double h, const double *y, const double *k1
     model_rhs_road(m, mid, yt, k3, NULL, NULL);
     rk4_stage(N, h, y, k3, yt);
     model_rhs_road(m, end, yt, k4, NULL, NULL);
-    rk4_sum(N, h / 6.0, y, k1, k2, k3, k4, out);
     s->res->nrhs += 3;
+    return rk4_sum(N, h / 6.0, y, k1, k2, k3, k4, out);
 }
 
 void sim_rk4_start(SimRun *s, double *y)
@@ -338,11 +358,11 @@ static int run_rk4(SimRun *s)
          * same road when the two round alike (2 steps in 3 at dt = 1 ms; callgrind) */
         double t = s->t, tn = sim_rk4_next_t(s);
         model_road2(m, t + 0.5 * dt, t + dt, &mid, end);   /* both in one pass */
-        rk4_step_road(s, dt, y, k1, &mid, end, yn);
+        int bad = rk4_step_road(s, dt, y, k1, &mid, end, yn);   /* sim_blown's truth on yn */
         double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
-        if ((st = sim_rk4_stepped(s, sim_blown(y, (size_t)s->n) ? y : NULL)) != SIM_OK) return st;
+        if ((st = sim_rk4_stepped(s, bad ? y : NULL)) != SIM_OK) return st;
     }
     return SIM_OK;
 }
