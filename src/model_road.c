@@ -108,6 +108,27 @@ ROAD_INLINE void put_pair(const Vehicle *v, int u, v2d h, v2d hd, double *r, dou
     if (v->tu[u].pair) { r[(k + 1) * stride] = h[1]; rd[(k + 1) * stride] = hd[1]; }
 }
 
+/* put_pair for road_plain2: unit u's tyres at both times from h, hd (track
+ * 0 and 1 at the first time, track 0 and 1 at the second); a pair's two
+ * tyres, consecutive in ModelRoad, as one store of two at each time */
+ROAD_INLINE void put_pair2(const Vehicle *v, int u, v4d h, v4d hd, ModelRoad *a, ModelRoad *b)
+{
+    const int k = v->tu[u].e;
+    if (v->ttrack[k]) {   /* the unit's first tyre on track 1 */
+        h = __builtin_shuffle(h, (v4l){ 1, 0, 3, 2 });
+        hd = __builtin_shuffle(hd, (v4l){ 1, 0, 3, 2 });
+    }
+    if (v->tu[u].pair) {
+        v2d ha = __builtin_shufflevector(h, h, 0, 1), hb = __builtin_shufflevector(h, h, 2, 3);
+        v2d da = __builtin_shufflevector(hd, hd, 0, 1), db = __builtin_shufflevector(hd, hd, 2, 3);
+        memcpy(a->r + k, &ha, sizeof ha); memcpy(a->rd + k, &da, sizeof da);
+        memcpy(b->r + k, &hb, sizeof hb); memcpy(b->rd + k, &db, sizeof db);
+    } else {
+        a->r[k] = h[0]; a->rd[k] = hd[0];
+        b->r[k] = h[2]; b->rd[k] = hd[2];
+    }
+}
+
 /* every unit of a vehicle without footprints, both tracks at its x.  The
  * AVX2 build's three-operand instructions save a sixth of the SSE2 build's. */
 ROAD_CLONES
@@ -159,8 +180,7 @@ static void road_plain2(const Model *m, double ta, double tb, ModelRoad *a, Mode
         v4d T = { tta, tta, ttb, ttb }, T3 = T * 3.0;
         v4d h = c0 + T * (c1 + T * (c2 + T * c3));
         v4d hd = VV * (c1 + T * (2.0 * c2 + T3 * c3));
-        put_pair(v, u, (v2d){ h[0], h[1] }, (v2d){ hd[0], hd[1] }, a->r, a->rd, 1);
-        put_pair(v, u, (v2d){ h[2], h[3] }, (v2d){ hd[2], hd[3] }, b->r, b->rd, 1);
+        put_pair2(v, u, h, hd, a, b);
     }
 }
 
