@@ -156,11 +156,19 @@ static inline __attribute__((always_inline)) void add(Metrics *m, const double *
     const int nt = m->ntyre, nc = m->nchan;
     m->n++;
     for (int w = 0; w < nt; w++) F[w] = FT[w * stride];
+    const int *ax0 = m->ax0, *axt = m->axt;
+    const unsigned char *axpair = m->axpair;
     for (int a = 0; a < m->naxle; a++) {
+        const int k0 = ax0[a], k1 = ax0[a + 1];
         double s = 0.0;
-        for (int k = m->ax0[a]; k < m->ax0[a + 1]; k++) {
-            int t = m->axt[k];
-            s += m->axpair[k] ? FT[t * stride] + FT[(t + 1) * stride] : FT[t * stride];
+        if (k1 == k0 + 1 && axpair[k0]) {   /* the common axle, one pair: the loop's one turn */
+            const int t = axt[k0];
+            s += FT[t * stride] + FT[(t + 1) * stride];
+        } else {
+            for (int k = k0; k < k1; k++) {
+                int t = axt[k];
+                s += axpair[k] ? FT[t * stride] + FT[(t + 1) * stride] : FT[t * stride];
+            }
         }
         F[nt + a] = s;
     }
