@@ -74,7 +74,7 @@ function M.cli(argv, name, parse)
 end
 
 -- the helpers every scenario shares, under the names they had here
-for _, k in ipairs { "number_option", "mkdir", "cores", "now", "save", "plot", "plotted", "curves" } do
+for _, k in ipairs { "number_option", "mkdir", "cores", "now", "save", "plot", "wait", "plotted", "curves" } do
   M[k] = scenario[k]
 end
 

@@ -181,18 +181,24 @@ local function finish(job)
   return r
 end
 
--- the same plot into several files: every gnuplot started, then each waited
--- for and checked (all of them, and cleaned up, even when one fails); the
--- files are put in place only when every one was drawn whole, else the
--- first error is raised and none is replaced.  Returns the list of names.
-local function draw_all(fname, body, kinds, files, size)
-  local jobs, first = {}, nil
+-- the same plot into several files: every gnuplot started (start_all), then
+-- each waited for and checked (finish_all: all of them, and cleaned up, even
+-- when one fails); the files are put in place only when every one was drawn
+-- whole, else the first error is raised and none is replaced.  finish_all
+-- returns the list of names.  Between the two the caller may go on (plot.curves
+-- with wait = false): gnuplot draws while the simulations run.
+local function start_all(fname, body, kinds, files, size)
+  local jobs = {}
   for i = 1, #files do
-    -- level 5: past pcall, draw_all and plot.curves, the caller's line
+    -- level 5: past pcall, start_all and plot.curves, the caller's line
     local ok, j = pcall(start, fname, body, kinds[i], files[i], size, 5)
-    if not ok then first = j; break end
+    if not ok then return jobs, j end
     jobs[#jobs + 1] = j
   end
+  return jobs
+end
+
+local function finish_all(jobs, first)
   local checked = {}
   for i, j in ipairs(jobs) do
     local ok, r = pcall(wait, j)
@@ -213,6 +219,22 @@ local function draw_all(fname, body, kinds, files, size)
   end
   if first then error(first, 0) end
   return out
+end
+
+-- a plot being drawn (plot.curves with wait = false): p:wait() -> what
+-- plot.curves returns, or the error it raises; waiting again returns the same
+local pending = {}
+pending.__index = pending
+pending.__name = "vrsh.plotjob"
+function pending.wait(p)
+  if getmetatable(p) ~= pending then error("plotjob:wait: a pending plot expected (call it as p:wait())", 2) end
+  if not p.result then
+    local ok, r = pcall(finish_all, p.jobs, p.first)
+    p.jobs, p.result = nil, { ok, r }
+  end
+  if not p.result[1] then error(p.result[2], 0) end
+  if p.list then return p.result[2] end
+  return p.result[2][1]
 end
 
 -- common decorations: title, labels, ranges, log axes, key, grid
@@ -247,7 +269,7 @@ end
 
 local known_curves = { curves = 1, rows = 1, x = 1, y = 1, by = 1, yerr = 1, file = 1, size = 1, title = 1,
   xlabel = 1, ylabel = 1, xrange = 1, yrange = 1, logx = 1, logy = 1, grid = 1, key = 1, style = 1,
-  hlines = 1, print = 1 }
+  hlines = 1, print = 1, wait = 1 }
 
 local suggest = require "vrsh.suggest"
 
@@ -319,7 +341,7 @@ end
 
 -- plot.curves{curves = {{x=, y=, title=, yerr=}, ...} | rows=, x=, y=, by=, yerr=,
 --             file=, size=, title=, xlabel=, ylabel=, xrange=, yrange=, logx=,
---             logy=, hlines = {{y=, title=}...}, style=, print=}
+--             logy=, hlines = {{y=, title=}...}, style=, print=, wait=}
 function M.curves(o)
   local fname = "plot.curves"
   if type(o) ~= "table" then error(fmt("%s: argument must be a table of options (got %s)", fname, type(o)), 2) end
@@ -339,6 +361,12 @@ function M.curves(o)
     files[1], kinds[1] = o.file, output_kind(fname, o.file)
   end
   local kind = kinds[1]
+  if o.wait ~= nil and type(o.wait) ~= "boolean" then
+    error(fmt("%s: option 'wait' must be a boolean (got %s)", fname, type(o.wait)), 2)
+  end
+  if o.wait == false and kind == "dumb" then
+    error(fmt("%s: option 'wait = false' needs 'file' (a text plot is printed at once)", fname), 2)
+  end
   local size = check_size(fname, o.size, kind)
   local style = o.style or "linespoints"
   if not styles[style] then
@@ -397,7 +425,15 @@ function M.curves(o)
   end
   body[#body + 1] = "plot " .. concat(plots, ", \\\n     ")
   local text = concat(body, "\n")
-  if type(o.file) == "table" then return draw_all(fname, text, kinds, files, size) end
+  if o.wait == false then
+    local jobs, first = start_all(fname, text, kinds, files, size)
+    for _, j in ipairs(jobs) do j.lvl = 0 end   -- raised by p:wait(), where the caller's line is unknown
+    return setmetatable({ jobs = jobs, first = first, list = type(o.file) == "table" }, pending)
+  end
+  if type(o.file) == "table" then
+    local jobs, first = start_all(fname, text, kinds, files, size)
+    return finish_all(jobs, first)
+  end
   local r = finish(start(fname, text, kind, o.file, size))
   if kind == "dumb" and o.print ~= false then
     io.write(r, r:sub(-1) == "\n" and "" or "\n"); io.stdout:flush()

@@ -171,25 +171,44 @@ end
 
 -- scenario.plot(cfg, name, opts): plot.curves to DIR/name.EXT for each of
 -- cfg.formats, in one call (the formats are drawn side by side; size 900x560
--- unless opts.size); a missing or failing gnuplot is reported on stderr and
--- the scenario goes on (false).  Every file drawn
--- is added to scenario.plotted.
+-- unless opts.size), started in the background (wait = false): gnuplot draws
+-- while the scenario goes on to its next runs, which on 2 cores saved the
+-- serial seconds the plots of paper.lua took.  scenario.wait() waits for every
+-- plot started; a scenario that plots calls it before it ends.  A missing or
+-- failing gnuplot is reported on stderr (by scenario.wait) and the scenario
+-- goes on.  Every file drawn is added to scenario.plotted (by scenario.wait).
 M.plotted = {}
+local drawing = {}   -- {job =, cfg =, name =, files =} of the plots started, in order
 function M.plot(cfg, name, o)
   local po, files = {}, {}
   for k, v in pairs(o) do po[k] = v end
   for i, ext in ipairs(cfg.formats) do files[i] = cfg.dir .. "/" .. name .. "." .. ext end
   po.file = #files == 1 and files[1] or files      -- every format in one call: drawn side by side
   po.size = po.size or { 900, 560 }
-  local ok, err = pcall(plot.curves, po)
-  if not ok then
-    local names = {}
-    for i, ext in ipairs(cfg.formats) do names[i] = name .. "." .. ext end
-    io.stderr:write(cfg.name or "scenario", ": no plot ", table.concat(names, ", "), ": ", tostring(err), "\n")
-    return false
+  po.wait = false
+  local ok, job = pcall(plot.curves, po)
+  drawing[#drawing + 1] = { job = ok and job or nil, err = not ok and job or nil, cfg = cfg, name = name, files = files }
+  return ok
+end
+
+-- scenario.wait() -> the number of plots that failed: waits for the plots
+-- scenario.plot started, in order; each failure is reported on stderr
+function M.wait()
+  local failed, list = 0, drawing
+  drawing = {}
+  for _, d in ipairs(list) do
+    local ok, err = d.err == nil, d.err
+    if ok then ok, err = pcall(d.job.wait, d.job) end
+    if ok then
+      for _, f in ipairs(d.files) do M.plotted[#M.plotted + 1] = f end
+    else
+      failed = failed + 1
+      local names = {}
+      for k, ext in ipairs(d.cfg.formats) do names[k] = d.name .. "." .. ext end
+      io.stderr:write(d.cfg.name or "scenario", ": no plot ", table.concat(names, ", "), ": ", tostring(err), "\n")
+    end
   end
-  for _, f in ipairs(files) do M.plotted[#M.plotted + 1] = f end
-  return true
+  return failed
 end
 
 -- scenario.curves(rows, x, y, select [, yerr]) -> curves for plot.curves, one

@@ -6,5 +6,6 @@ local paper = require "vrsh.paper"
 local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "fig5")
 local out = figures.fig5(cfg)
+paper.wait()
 print("results in " .. cfg.dir)
 return out

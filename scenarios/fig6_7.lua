@@ -9,5 +9,6 @@ local cfg = paper.cli(arg, "fig6_7")
 local t0 = paper.now()
 local rows = figures.kd_speed(cfg)
 figures.fig6_7(cfg, rows)
+paper.wait()
 print(string.format("results in %s (%.1f s)", cfg.dir, paper.now() - t0))
 return rows

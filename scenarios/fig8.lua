@@ -8,5 +8,6 @@ local paper = require "vrsh.paper"
 local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "fig8")
 local rows, cross = figures.fig8(cfg)
+paper.wait()
 print("results in " .. cfg.dir)
 return rows, cross

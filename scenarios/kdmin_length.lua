@@ -11,5 +11,6 @@ local paper = require "vrsh.paper"
 local figures = require("vrsh.scenario").load "figures.lua"
 local cfg = paper.cli(arg, "kdmin_length")
 local rows = figures.kdmin_length(cfg)
+paper.wait()
 print("results in " .. cfg.dir)
 return rows

@@ -29,6 +29,7 @@ local safe = timed("safe speeds", figures.safe_speeds, cfg, grid, { "C", "D", "E
 figures.save_safe(cfg, safe)
 local _, cross = timed("fig8", figures.fig8, cfg)
 local rec = timed("kdmin vs record length", figures.kdmin_length, cfg)
+timed("the plots' end", paper.wait)   -- the plots are drawn in the background (scenario.plot)
 
 local cmp = figures.compare(cfg, { grid = grid, safe = safe, cross = cross })
 local wall, cpu = paper.now() - wall0, os.clock() - cpu0

@@ -88,6 +88,7 @@ for _, lab in ipairs { "leaf (paper)", "air variant" } do
 end
 scenario.plot(cfg, "roadfriendly_dlc", { curves = curves, xlabel = "speed (km/h)", ylabel = "DLC, drive axles 2-3 (mean)",
   title = "Does passing the road-friendly test lower the drive-axle loads?" })
+scenario.wait()
 local okp = pcall(plot.roadfriendly, airc, { file = cfg.dir .. "/roadfriendly_transient.png", size = { 900, 560 } })
 if okp then scenario.plotted[#scenario.plotted + 1] = cfg.dir .. "/roadfriendly_transient.png" end
 

@@ -113,6 +113,7 @@ for vi, veh in ipairs(vehicles) do
   end
 end
 
+scenario.wait()
 
 print(fmt("\ntime domain: %d runs in %.2f s; spectral: %d maps in %.3f s; results in %s/", #jobs, t_time,
   #vehicles * #cfg.classes * 2, t_spec, cfg.dir))

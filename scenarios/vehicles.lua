@@ -169,6 +169,7 @@ end
 scenario.plot(cfg, "vehicles_dlc", { curves = curves, title = fmt("DLC per axle, ISO 8608 class %s, %g km/h", worst_class, top),
   xlabel = "axle", ylabel = "DLC", xrange = { 0.5, maxaxles + 0.5 } })
 
+scenario.wait()
 print(fmt("\n%d plot files and the tables (txt, CSV, JSON) are in %s/ (%.1f s)", #scenario.plotted - plotted0, cfg.dir,
   scenario.now() - wall0))
 return rows, axle_rows

@@ -226,3 +226,30 @@ test("a list of files: the same plot in each, all or none", function()
   fails("plot.frf: option 'file' must be a file name", plot.frf, { truck.new(), speed = 72, file = { png } })
   os.execute('rm -rf "' .. d .. '"')
 end)
+
+test("wait = false: drawn in the background, put in place by p:wait(), the same bytes", function()
+  local d = tmpdir()
+  local png, svg, one = d .. "/k.png", d .. "/k.svg", d .. "/one.svg"
+  local o = { rows = rows, x = "speed", y = "kdmin", by = "class", size = { 320, 200 } }
+  local function with(t) local c = {} for k, v in pairs(o) do c[k] = v end for k, v in pairs(t) do c[k] = v end return c end
+  local p = plot.curves(with { file = { png, svg }, wait = false })
+  check(readall(png) == nil and readall(svg) == nil, "no file in place before p:wait()")
+  local r = p:wait()
+  check(type(r) == "table" and r[1] == png and r[2] == svg, "p:wait() returns the list")
+  check(p:wait()[2] == svg, "a second wait returns the same")
+  plot.curves(with { file = one })
+  check(readall(svg) == readall(one), "the SVG equals a waiting call's")
+  check(listdir(d) == "k.png k.svg one.svg", "no temporaries left: %s", listdir(d))
+  local q = plot.curves(with { file = png, wait = false })
+  check(q:wait() == png, "one file: p:wait() returns its name")
+  -- errors come from p:wait(), and again from a second wait; the old files stay
+  local before = readall(png)
+  local bad = plot.curves { curves = { { x = { 1, 2 }, y = { 0 / 0, 0 / 0 } } }, file = { png, svg }, wait = false }
+  fails("^plot.curves: gnuplot failed", bad.wait, bad)
+  fails("^plot.curves: gnuplot failed", bad.wait, bad)
+  check(readall(png) == before and listdir(d) == "k.png k.svg one.svg", "old files kept: %s", listdir(d))
+  fails("plotjob:wait: a pending plot expected", p.wait, {})
+  fails("plot.curves: option 'wait' must be a boolean %(got string%)", plot.curves, with { file = png, wait = "no" })
+  fails("plot.curves: option 'wait = false' needs 'file'", plot.curves, with { wait = false })
+  os.execute('rm -rf "' .. d .. '"')
+end)

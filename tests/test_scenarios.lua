@@ -98,7 +98,7 @@ test("paper helpers: options, the assumed parameters", function()
   check(figures.assumed_text():find("Kk = 1e%+07") and figures.assumed_text():find("vmu = 0.01"), "assumed list")
   -- paper.* keeps the scenario helpers' old names: the same functions
   local scenario = require "vrsh.scenario"
-  for _, k in ipairs { "save", "plot", "curves", "now", "mkdir", "number_option", "plotted" } do
+  for _, k in ipairs { "save", "plot", "wait", "curves", "now", "mkdir", "number_option", "plotted" } do
     check(paper[k] == scenario[k], "paper.%s is scenario.%s", k, k)
   end
 end)
