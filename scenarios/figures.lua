@@ -321,27 +321,14 @@ function M.kdmin_length(cfg)
     local res = simulate_batch(batch, { workers = cfg.workers, label = "record length" })
     for i, r in ipairs(res) do
       local c = meta[i].level
-      -- (F_aL + F_aR) / Fs_a of axles 2 and 3, the smaller of the two, in one
-      -- pass: its minimum over the whole record (tail included) and over
-      -- blocks of the shortest window
-      local L2, R2, Fs2 = r:series("F2L"), r:series("F2R"), r.axles[2].Fs
-      local L3, R3, Fs3 = r:series("F3L"), r:series("F3R"), r.axles[3].Fs
-      local n = #L2
+      -- (F_aL + F_aR) / Fs_a of axles 2 and 3, the smaller of the two: its
+      -- minimum over the whole record (tail included) and over blocks of the
+      -- shortest window, in C (res:axle_minima; the Lua loop over the 200 000
+      -- samples of each record took about 1 s of the run)
+      local n = r.recorded
       local per_m = n / (f.speed / 3.6 * (r.t_last - r.t_first))   -- samples per metre
       local bw = math.max(1, math.floor(f.windows[1] * per_m + 0.5))
-      local nblocks = n // bw
-      local blocks = {}
-      local whole, m, inb, nb = math.huge, math.huge, 0, 0
-      for k = 1, n do
-        local q2, q3 = (L2[k] + R2[k]) / Fs2, (L3[k] + R3[k]) / Fs3
-        local x = q2 < q3 and q2 or q3
-        if x < whole then whole = x end
-        if nb < nblocks then
-          if x < m then m = x end
-          inb = inb + 1
-          if inb == bw then nb = nb + 1; blocks[nb], m, inb = m, math.huge, 0 end
-        end
-      end
+      local whole, blocks = r:axle_minima({ 2, 3 }, bw)
       wmin[c] = wmin[c] + whole
       for _, Lw in ipairs(f.windows) do
         local nb = math.floor(Lw / f.windows[1] + 0.5)

@@ -10,6 +10,7 @@
 #include "vehicle.h"
 #include "names.h"
 #include "road_analysis.h"
+#include "record_minima.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -548,8 +549,10 @@ static int r_csv(lua_State *L);
 static int r_series(lua_State *L);
 static int r_columns(lua_State *L);
 static int r_psd(lua_State *L);
+static int r_axle_minima(lua_State *L);
 static const luaL_Reg meth[] = {
-    { "csv", r_csv }, { "series", r_series }, { "columns", r_columns }, { "psd", r_psd }, { NULL, NULL }
+    { "csv", r_csv }, { "series", r_series }, { "columns", r_columns }, { "psd", r_psd },
+    { "axle_minima", r_axle_minima }, { NULL, NULL }
 };
 
 static void push_record_bytes(lua_State *L, const SimResult *res)
@@ -789,6 +792,60 @@ static int r_series(lua_State *L)
         lua_rawseti(L, -2, (lua_Integer)i + 1);
     }
     return 1;
+}
+
+/* res:axle_minima(axles [, block]) -> whole, {block minima}: the smallest
+ * F_a/F_Sa of the axles listed (record_minima.c), over the whole record and
+ * over each full block of `block` rows */
+static int r_axle_minima(lua_State *L)
+{
+    const char *fn = "result:axle_minima";
+    const SimResult *res = checkrecord(L, fn);
+    int axles[VEH_MAXTYRE], na = 0;
+    if (lua_isinteger(L, 2)) {                       /* one axle: as the list {a} */
+        lua_createtable(L, 1, 0);
+        lua_pushvalue(L, 2);
+        lua_rawseti(L, -2, 1);
+        lua_replace(L, 2);
+    }
+    if (!lua_istable(L, 2))
+        return luaL_error(L, "%s: argument 'axles' must be an axle number or a list of them (got %s)", fn,
+                          luaL_typename(L, 2));
+    lua_Integer len = (lua_Integer)lua_rawlen(L, 2);
+    if (len < 1 || len > VEH_MAXTYRE)
+        return luaL_error(L, "%s: argument 'axles' must list 1 to %d axles (got %I)", fn, VEH_MAXTYRE, len);
+    for (lua_Integer i = 1; i <= len; i++) {
+        lua_rawgeti(L, 2, i);
+        int isint = 0;
+        lua_Integer a = lua_tointegerx(L, -1, &isint);
+        if (!isint || a < 1 || a > res->naxle)
+            return luaL_error(L, "%s: axles[%I] must be an axle number 1 .. %d (got %s)", fn, i, res->naxle,
+                              luaL_tolstring(L, -1, NULL));
+        lua_pop(L, 1);
+        axles[na++] = (int)a - 1;
+    }
+    size_t block = 0;
+    if (!lua_isnoneornil(L, 3)) {
+        int isint = 0;
+        lua_Integer b = lua_tointegerx(L, 3, &isint);
+        if (!isint || b < 1)
+            return luaL_error(L, "%s: argument 'block' must be an integer >= 1 rows (got %s)", fn,
+                              luaL_tolstring(L, 3, NULL));
+        block = (size_t)b;
+    }
+    size_t nb = block ? res->rec.n / block : 0;
+    if (nb > (size_t)0x7fffffff) return luaL_error(L, "%s: too many blocks for a table", fn);
+    /* the block minima in a userdata: freed by the collector on any error */
+    double *buf = lua_newuserdatauv(L, (nb ? nb : 1) * sizeof *buf, 0);
+    double whole;
+    record_axle_minima(res, axles, na, block, &whole, buf);
+    lua_pushnumber(L, whole);
+    lua_createtable(L, (int)nb, 0);
+    for (size_t b = 0; b < nb; b++) {
+        lua_pushnumber(L, buf[b]);
+        lua_rawseti(L, -2, (lua_Integer)b + 1);
+    }
+    return 2;
 }
 
 /* the unit of column c, squared per Hz (its PSD's) */

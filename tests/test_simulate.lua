@@ -271,6 +271,62 @@ test("record: series, csv (atomic), record = false", function()
   fails("result:csv: nothing was recorded", nr.csv, nr, path)
 end)
 
+-- the windowed minima of a record-length study, done in Lua on the series
+local function lua_minima(res, axles, bw)
+  local F, Fs = {}, {}
+  for i, a in ipairs(axles) do
+    F[i] = { res:series("F" .. a .. "L"), res:series("F" .. a .. "R") }
+    Fs[i] = res.axles[a].Fs
+  end
+  local n = #F[1][1]
+  local nblocks = bw and n // bw or 0
+  local blocks, whole, m, inb, nb = {}, math.huge, math.huge, 0, 0
+  for k = 1, n do
+    local x
+    for i = 1, #axles do
+      local q = (F[i][1][k] + F[i][2][k]) / Fs[i]
+      if i == 1 then x = q else x = x < q and x or q end
+    end
+    if x < whole then whole = x end
+    if nb < nblocks then
+      if x < m then m = x end
+      inb = inb + 1
+      if inb == bw then nb = nb + 1; blocks[nb], m, inb = m, math.huge, 0 end
+    end
+  end
+  return whole, blocks
+end
+
+test("result:axle_minima: the smallest F_a/F_Sa, whole and in blocks, as a Lua loop over the series gets it", function()
+  local t = truck.new()
+  for _, c in ipairs { { "C", 1, 72 }, { "E", 2, 60 } } do   -- E: wheels leave the road, minima of 0
+    local res = simulate(t, road.iso8608 { class = c[1], length = 120, seed = c[2] }, { speed = c[3] })
+    for _, q in ipairs { { { 2, 3 }, 250 }, { { 1 }, 7 }, { { 3, 1, 5 }, 1000 }, { { 2 }, res.recorded + 1 }, { { 4 } } } do
+      local whole, blocks = res:axle_minima(q[1], q[2])
+      local w, b = lua_minima(res, q[1], q[2])
+      local what = string.format("class %s, axles %s, block %s", c[1], table.concat(q[1], " "), tostring(q[2]))
+      check(whole == w and 1 / whole == 1 / w, "%s: whole %.17g, Lua %.17g", what, whole, w)
+      check(#blocks == #b and #b == (q[2] and res.recorded // q[2] or 0), "%s: %d blocks, Lua %d", what, #blocks, #b)
+      for i = 1, #b do
+        check(blocks[i] == b[i] and 1 / blocks[i] == 1 / b[i], "%s: block %d %.17g, Lua %.17g", what, i, blocks[i], b[i])
+      end
+    end
+    if c[1] == "E" then check(res:axle_minima(2) == 0, "class E: lift-off on axle 2") end
+    check(res:axle_minima(3) == res:axle_minima { 3 } and res:axle_minima(3) > 0 or c[1] == "E", "a number is a list of one")
+    near(res:axle_minima { 2 }, res.axles[2].kdmin, 1e-12, 1e-12, "axle 2 minimum vs kdmin")
+  end
+  local res = simulate(t, road.iso8608 { class = "C", length = 60, seed = 1 }, { speed = 72 })
+  fails("result:axle_minima: axles%[2%] must be an axle number 1 %.%. 5 %(got 6%)", res.axle_minima, res, { 2, 6 })
+  fails("result:axle_minima: axles%[1%] must be an axle number 1 %.%. 5 %(got 1.5%)", res.axle_minima, res, { 1.5 })
+  fails("result:axle_minima: argument 'axles' must list 1 to %d+ axles %(got 0%)", res.axle_minima, res, {})
+  fails("result:axle_minima: argument 'axles' must be an axle number or a list of them %(got string%)",
+    res.axle_minima, res, "2")
+  fails("result:axle_minima: argument 'block' must be an integer >= 1 rows %(got 0%)", res.axle_minima, res, 2, 0)
+  fails("result:axle_minima: argument 'block' must be an integer >= 1 rows %(got 2.5%)", res.axle_minima, res, 2, 2.5)
+  local nr = simulate(t, road.iso8608 { class = "C", length = 60, seed = 1 }, { speed = 72, record = false })
+  fails("result:axle_minima: nothing was recorded %(simulate with record = true%)", nr.axle_minima, nr, 2)
+end)
+
 test("error messages", function()
   local t, r = truck.new(), road.flat { length = 200 }
   local cases = {
