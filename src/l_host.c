@@ -8,6 +8,7 @@
 #include "cluster.h"
 #include "names.h"
 #include "interrupt.h"
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -200,10 +201,39 @@ static int l_page(lua_State *L)
     return 0;
 }
 
+/* vrsh.shortest(x) -> string: report.number's shortest "%.Ng" (N = 15, 16,
+ * 17) that reads back as x, integers as "%d", nan, inf, -inf; the same
+ * formats and strtod that string.format and tonumber use, in one C call
+ * (report.csv and the plots format every number with it: the Lua form,
+ * up to three string.format and a tonumber a number, took most of the
+ * 0.3 s fig5_forces.csv cost) */
+static int l_shortest(lua_State *L)
+{
+    char b[64];
+    if (lua_isinteger(L, 1)) {
+        snprintf(b, sizeof b, LUA_INTEGER_FMT, (LUAI_UACINT)lua_tointeger(L, 1));
+        lua_pushstring(L, b);
+        return 1;
+    }
+    if (lua_type(L, 1) != LUA_TNUMBER)
+        return luaL_error(L, "vrsh.shortest: argument must be a number (got %s)", luaL_typename(L, 1));
+    double v = lua_tonumber(L, 1);
+    if (v != v) { lua_pushliteral(L, "nan"); return 1; }
+    if (v == HUGE_VAL) { lua_pushliteral(L, "inf"); return 1; }
+    if (v == -HUGE_VAL) { lua_pushliteral(L, "-inf"); return 1; }
+    for (int p = 15; p <= 17; p++) {
+        snprintf(b, sizeof b, "%.*g", p, v);
+        if (p == 17 || strtod(b, NULL) == v) break;
+    }
+    lua_pushstring(L, b);
+    return 1;
+}
+
 static const luaL_Reg host_funcs[] = {
     { "embedded", l_embedded }, { "terminal", l_terminal }, { "page", l_page }, { "clock", l_clock },
     { "cores", l_cores }, { "interrupted", l_interrupted }, { "rank", l_rank }, { "closest", l_closest },
-    { "names_distance", l_names_distance }, { "size", l_size }, { NULL, NULL }
+    { "names_distance", l_names_distance }, { "size", l_size },
+    { "shortest", l_shortest }, { NULL, NULL }
 };
 
 int vrsh_open_host(lua_State *L)

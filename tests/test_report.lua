@@ -306,3 +306,33 @@ test("report.json of a result: its fields, the ride comfort of its points among 
   check(j:find('"cover":"road"', 1, true) and j:find('"warmup":' .. report.number(res.warmup), 1, true), "cover, warmup")
   check(j:find('"points":[{', 1, true) and j:find('"aw":' .. report.number(res.points[1].aw), 1, true), "points: %s", j:sub(1, 300))
 end)
+
+test("vrsh.shortest (report.number's C form) equals the Lua form on awkward numbers", function()
+  local function lua_shortest(v)   -- report.lua's definition, written out again
+    if math.type(v) == "integer" then return string.format("%d", v) end
+    if v ~= v then return "nan" end
+    if v == math.huge then return "inf" elseif v == -math.huge then return "-inf" end
+    for p = 15, 16 do
+      local s = string.format("%." .. p .. "g", v)
+      if tonumber(s) == v then return s end
+    end
+    return string.format("%.17g", v)
+  end
+  local xs = { 0.0, -0.0, 1, -7, math.maxinteger, math.mininteger, 0.1, 1 / 3, 2 / 3, 1e300, -1e-300, 5e-324,
+    2.2250738585072014e-308, 1.7976931348623157e308, 0 / 0, math.huge, -math.huge, 123456789012345678.0,
+    0.30000000000000004, 37.48123456789, 1e15, 1e16, 1e17, 2 ^ 53, 2 ^ 53 + 1.0 }
+  local seed = 12345
+  for _ = 1, 20000 do           -- a fixed pseudo-random sample over many magnitudes
+    seed = (seed * 1103515245 + 12345) % 2147483648
+    local m = seed / 2147483648
+    seed = (seed * 1103515245 + 12345) % 2147483648
+    xs[#xs + 1] = (m - 0.5) * 10 ^ (seed % 40 - 20)
+  end
+  for i, v in ipairs(xs) do
+    local c, l = vrsh.shortest(v), lua_shortest(v)
+    check(c == l, "value %d: vrsh.shortest %s, Lua %s", i, c, l)
+    check(report.number(v) == l, "report.number(%s)", l)
+  end
+  check(vrsh.shortest(-0.0) == "-0" and vrsh.shortest(3) == "3" and vrsh.shortest(0.1) == "0.1", "plain cases")
+  fails("^vrsh.shortest: argument must be a number %(got string%)", vrsh.shortest, "1")
+end)
