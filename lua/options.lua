@@ -6,7 +6,7 @@
 -- checks every name against the function itself.
 return {
   simulate = { [3] = { "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt",
-    "record", "initial", "cover", "points" } },
+    "record", "initial", "cover", "points", "minima" } },
   simulate_batch = { [2] = { "workers", "lanes", "progress", "quiet", "label" } },
   ["road.iso8608"] = { { "class", "Gd0", "w", "length", "dx", "band", "seed", "tracks", "taper", "track_width", "ammon" } },
   ["road.flat"] = { { "length", "dx" } },

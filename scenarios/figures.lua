@@ -288,10 +288,12 @@ end
 
 -- kdmin vs record length ---------------------------------------------------------
 
--- One recorded run per (level, seed) of cfg.rec.length m plus the warm-up; the
--- record is cut into windows of L m (multiples of the first L) and kdmin (min F_a/F_Sa, axles 2 and 3) is
--- averaged over the windows and seeds.  Runs go in batches of `workers` so
--- that few records are held at once.
+-- One run per (level, seed) of cfg.rec.length m plus the warm-up, without a
+-- record: its samples' minima of F_a/F_Sa (axles 2 and 3) over blocks of the
+-- shortest window are gathered during the run (simulate option 'minima'; a
+-- record of every sample and a pass over it cost twice the run); windows of L m
+-- (multiples of the first L) are unions of blocks, and kdmin is averaged over
+-- the windows and seeds.  The separate roads run in the same batch.
 function M.kdmin_length(cfg)
   local f = cfg.rec
   local t = truck.new()
@@ -309,66 +311,65 @@ function M.kdmin_length(cfg)
     for seed = 1, f.seeds do jobs[#jobs + 1] = { level = c, seed = seed, spec = P.class_spec(c:sub(1, 1),
       c:find("lower") and "lower" or "mean") } end
   end
-  local per = 4 * (cfg.workers or P.cores())
-  for first = 1, #jobs, per do
-    local batch, meta = {}, {}
-    for k = first, math.min(first + per - 1, #jobs) do
-      local j = jobs[k]
-      local rd = road.iso8608 { class = j.spec.class, Gd0 = j.spec.Gd0, length = len, seed = j.seed }
-      batch[#batch + 1] = { truck = t, road = rd, speed = f.speed, record = true }
-      meta[#meta + 1] = j
-    end
-    local res = simulate_batch(batch, { workers = cfg.workers, label = "record length" })
-    for i, r in ipairs(res) do
-      local c = meta[i].level
-      -- (F_aL + F_aR) / Fs_a of axles 2 and 3, the smaller of the two: its
-      -- minimum over the whole record (tail included) and over blocks of the
-      -- shortest window, in C (res:axle_minima; the Lua loop over the 200 000
-      -- samples of each record took about 1 s of the run)
-      local n = r.recorded
-      local per_m = n / (f.speed / 3.6 * (r.t_last - r.t_first))   -- samples per metre
-      local bw = math.max(1, math.floor(f.windows[1] * per_m + 0.5))
-      local whole, blocks = r:axle_minima({ 2, 3 }, bw)
-      wmin[c] = wmin[c] + whole
-      for _, Lw in ipairs(f.windows) do
-        local nb = math.floor(Lw / f.windows[1] + 0.5)
-        local nw = #blocks // nb
-        if nw >= 1 then
-          local e = acc[c][Lw] or { sum = 0, n = 0 }
-          acc[c][Lw] = e
-          for k = 0, nw - 1 do
-            local m = math.huge
-            for b = k * nb + 1, (k + 1) * nb do if blocks[b] < m then m = blocks[b] end end
-            e.sum, e.n = e.sum + m, e.n + 1
-          end
-        end
-      end
-      dlc[c] = dlc[c] + math.max(r.axles[2].dlc, r.axles[3].dlc)
-      full[c] = full[c] + math.min(r.axles[2].kdmin, r.axles[3].kdmin)
-    end
-    res = nil
-    collectgarbage()
+  -- the block: the shortest window in samples (out_dt 1 ms); checked below
+  -- against the samples per metre of each run
+  local block = math.max(1, math.floor(f.windows[1] / (v * 0.001) + 0.5))
+  local batch = {}
+  for k, j in ipairs(jobs) do
+    local rd = road.iso8608 { class = j.spec.class, Gd0 = j.spec.Gd0, length = len, seed = j.seed }
+    batch[k] = { truck = t, road = rd, speed = f.speed, record = false, minima = { axles = { 2, 3 }, block = block } }
   end
   -- separate runs on roads whose record is L m (windows from f.roads[1] to
   -- f.roads[2] m; a road as long as the long record would repeat it), record =
-  -- false, one batch: kdmin as a user gets it from simulate
-  local sep, sjobs = {}, {}
+  -- false: kdmin as a user gets it from simulate
+  local sep = {}
   local warm_m = v * warm
   for _, c in ipairs(f.classes) do
     local spec = P.class_spec(c:sub(1, 1), c:find("lower") and "lower" or "mean")
     for _, Lw in ipairs(f.windows) do
       if Lw >= f.roads[1] and Lw <= f.roads[2] then
         for seed = 1, f.seeds do
-          sjobs[#sjobs + 1] = { truck = t, speed = f.speed, record = false,
+          batch[#batch + 1] = { truck = t, speed = f.speed, record = false,
             road = road.iso8608 { class = spec.class, Gd0 = spec.Gd0, length = Lw + warm_m, seed = seed } }
-          sep[#sjobs] = { c = c, L = Lw }
+          sep[#batch - #jobs] = { c = c, L = Lw }
         end
       end
     end
   end
-  local sres = simulate_batch(sjobs, { workers = cfg.workers, label = "road length" })
+  local res = simulate_batch(batch, { workers = cfg.workers, label = "record length" })
+  for i, j in ipairs(jobs) do
+    local r, c = res[i], j.level
+    -- (F_aL + F_aR) / Fs_a of axles 2 and 3, the smaller of the two: its
+    -- minimum over the whole record (tail included) and over blocks of the
+    -- shortest window
+    local n = r.samples
+    local per_m = n / (f.speed / 3.6 * (r.t_last - r.t_first))   -- samples per metre
+    local bw = math.max(1, math.floor(f.windows[1] * per_m + 0.5))
+    if bw ~= block then
+      error(string.format("kdmin_length: the %g m window is %d samples of this run, not the %d gathered", f.windows[1],
+        bw, block), 0)
+    end
+    local whole, blocks = r.minima.whole, r.minima.blocks
+    wmin[c] = wmin[c] + whole
+    for _, Lw in ipairs(f.windows) do
+      local nb = math.floor(Lw / f.windows[1] + 0.5)
+      local nw = #blocks // nb
+      if nw >= 1 then
+        local e = acc[c][Lw] or { sum = 0, n = 0 }
+        acc[c][Lw] = e
+        for k = 0, nw - 1 do
+          local m = math.huge
+          for b = k * nb + 1, (k + 1) * nb do if blocks[b] < m then m = blocks[b] end end
+          e.sum, e.n = e.sum + m, e.n + 1
+        end
+      end
+    end
+    dlc[c] = dlc[c] + math.max(r.axles[2].dlc, r.axles[3].dlc)
+    full[c] = full[c] + math.min(r.axles[2].kdmin, r.axles[3].kdmin)
+  end
   local road_min = {}
-  for i, r in ipairs(sres) do
+  for i = 1, #sep do
+    local r = res[#jobs + i]
     local key = sep[i].c .. "@" .. sep[i].L
     road_min[key] = (road_min[key] or 0) + math.min(r.axles[2].kdmin, r.axles[3].kdmin) / f.seeds
   end

@@ -273,6 +273,11 @@ static int batch_l_run(lua_State *L)
         /* stack: ..., job, truck, road */
         j->res = vrsh_sim_newresult(L, jidx + 1, jidx + 2);
         j->veh = vrsh_checkvehicle(L, jidx + 1);   /* the vehicle the result's truck copy holds */
+        char fname[64];
+        snprintf(fname, sizeof fname, "simulate_batch: job %zu", i + 1);
+        vrsh_sim_minima(L, jidx, -1, j->veh, &j->opts, fname);
+        if (j->opts.on_sample && cluster_size() > 1)   /* the exchange carries no minima */
+            return luaL_error(L, "%s: option 'minima' is not available on a cluster", fname);
         lua_rawseti(L, 5, (lua_Integer)i + 1);
         lua_settop(L, 5);
     }
@@ -343,7 +348,11 @@ static int batch_l_run(lua_State *L)
             return luaL_error(L, "simulate_batch: job %I: %s", (lua_Integer)failed + 1, a->jobs[failed].err);
         return luaL_error(L, "simulate_batch: out of memory");
     }
-    for (size_t i = 0; i < n; i++) vrsh_sim_account(L, a->jobs[i].res);
+    for (size_t i = 0; i < n; i++) {
+        if (vrsh_sim_minima_failed(a->jobs[i].res))
+            return luaL_error(L, "simulate_batch: job %I: out of memory for option 'minima'", (lua_Integer)i + 1);
+        vrsh_sim_account(L, a->jobs[i].res);
+    }
     lua_settop(L, 5);
     return 1;
 }

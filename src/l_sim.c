@@ -1,8 +1,10 @@
 /* l_sim.c — the Lua binding of simulations: global `simulate(t, r, opts)`
  * and the `vrsh.result` userdata (fields wheels/axles/suspension/...,
- * methods csv/series/columns/psd, a compact __tostring).  Options are read in
- * km/h and converted; the run itself is sim_run (sim.c).  A result keeps a
- * copy of its truck and a reference to its road in its user value. */
+ * methods csv/series/columns/psd/axle_minima, a compact __tostring).  Options
+ * are read in km/h and converted; the run itself is sim_run (sim.c); option
+ * 'minima' adds an on_sample hook (record_minima.c) whose data the result
+ * owns.  A result keeps a copy of its truck and a reference to its road in
+ * its user value. */
 #include "vrsh.h"
 #include "interrupt.h"
 #include "cluster.h"
@@ -24,15 +26,17 @@
 #define MAX_KMH 300.0
 
 typedef struct LResult {
-    SimResult res;
+    SimResult res;                                /* first: a SimResult * is its LResult's */
+    AxleMinima *minima;                           /* option 'minima' (malloc'd), or NULL */
 } LResult;
 
 static const char *const opt_names[] = {
     "speed", "warmup", "duration", "distance", "method", "dt", "rtol", "atol", "out_dt", "record", "initial",
-    "cover", "points", NULL
+    "cover", "points", "minima", NULL
 };
 static const char *const point_fields[] = { "name", "body", "x", "y", NULL };
 static const char *const record_fields[] = { "every", NULL };
+static const char *const minima_fields[] = { "axles", "block", NULL };
 
 /* a string field of the point table at idx into dst; "" when absent */
 static void point_name(lua_State *L, int idx, const char *key, char *dst, size_t len, const char *fname, int i)
@@ -221,6 +225,86 @@ SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx)
     return &u->res;
 }
 
+/* the axle numbers at idx (a number, or a list of 1 .. VEH_MAXTYRE of them,
+ * each 1 .. naxle) into axles[] (0-based); returns how many.  what names the
+ * argument in messages ("argument 'axles'", "option 'minima.axles'"), item
+ * an element before its [i] ("axles", "option 'minima.axles'") */
+static int read_axles(lua_State *L, int idx, int naxle, int *axles, const char *fn, const char *what,
+                      const char *item)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_isinteger(L, idx)) {
+        lua_Integer a = lua_tointeger(L, idx);
+        if (a < 1 || a > naxle) luaL_error(L, "%s: %s must be an axle number 1 .. %d (got %I)", fn, what, naxle, a);
+        axles[0] = (int)a - 1;
+        return 1;
+    }
+    if (!lua_istable(L, idx))
+        luaL_error(L, "%s: %s must be an axle number or a list of them (got %s)", fn, what, luaL_typename(L, idx));
+    lua_Integer len = (lua_Integer)lua_rawlen(L, idx);
+    if (len < 1 || len > VEH_MAXTYRE)
+        luaL_error(L, "%s: %s must list 1 to %d axles (got %I)", fn, what, VEH_MAXTYRE, len);
+    for (lua_Integer i = 1; i <= len; i++) {
+        lua_rawgeti(L, idx, i);
+        int isint = 0;
+        lua_Integer a = lua_tointegerx(L, -1, &isint);
+        if (!isint || a < 1 || a > naxle)
+            luaL_error(L, "%s: %s[%I] must be an axle number 1 .. %d (got %s)", fn, item, i, naxle,
+                       luaL_tolstring(L, -1, NULL));
+        lua_pop(L, 1);
+        axles[i - 1] = (int)a - 1;
+    }
+    return (int)len;
+}
+
+/* Option 'minima' = {axles =, block =} of the option table at optidx for the
+ * result at residx (vrsh_sim_newresult's) of a run of v: the smallest axle load ratio,
+ * whole and in blocks of samples, gathered by an on_sample hook into the
+ * result (res.minima), with or without a record.  Nothing without it. */
+void vrsh_sim_minima(lua_State *L, int optidx, int residx, const Vehicle *v, SimOptions *o, const char *fname)
+{
+    optidx = lua_absindex(L, optidx);
+    residx = lua_absindex(L, residx);
+    LResult *u = checkresult(L, residx);
+    int t = vrsh_optfield(L, optidx, "minima");
+    if (t == LUA_TNIL) { lua_pop(L, 1); return; }
+    char fn[64];
+    snprintf(fn, sizeof fn, "%s: option 'minima'", fname);
+    if (t != LUA_TTABLE)
+        luaL_error(L, "%s: option 'minima' must be a table {axles = {...}, block = rows} (got %s)", fname,
+                   luaL_typename(L, -1));
+    int mt = lua_gettop(L);
+    vrsh_checkopts(L, mt, fn, minima_fields, VRSH_OPTS_LIST);
+    int axles[VEH_MAXTYRE], naxle = v->naxle;
+    if (vrsh_optfield(L, mt, "axles") == LUA_TNIL)
+        luaL_error(L, "%s: option 'minima' needs 'axles' (axle numbers)", fname);
+    int na = read_axles(L, -1, naxle, axles, fname, "option 'minima.axles'", "option 'minima.axles'");
+    lua_pop(L, 1);
+    size_t block = 0;
+    if (vrsh_optfield(L, mt, "block") != LUA_TNIL) {
+        int isint = 0;
+        lua_Integer b = lua_tointegerx(L, -1, &isint);
+        if (!isint || b < 1)
+            luaL_error(L, "%s: option 'minima.block' must be an integer >= 1 samples (got %s)", fname,
+                       luaL_tolstring(L, -1, NULL));
+        block = (size_t)b;
+    }
+    lua_pop(L, 2);
+    if (!u->minima && !(u->minima = malloc(sizeof *u->minima)))
+        luaL_error(L, "%s: out of memory for option 'minima'", fname);
+    axle_minima_init(u->minima, v, axles, na, block);
+    o->on_sample = axle_minima_sample;
+    o->sample_ctx = u->minima;
+}
+
+/* after the run of a result with option 'minima': 0, or -1 when a block
+ * minimum could not be stored (out of memory) */
+int vrsh_sim_minima_failed(const SimResult *res)
+{
+    const LResult *u = (const LResult *)res;
+    return u->minima && u->minima->oom ? -1 : 0;
+}
+
 /* ---- a single run's progress and warnings ---------------------------------- */
 
 #define WARN_RECORD_BYTES 256e6   /* a record worth noticing */
@@ -334,11 +418,13 @@ static int l_simulate(lua_State *L)
     const Vehicle *v = vrsh_checkvehicle(L, 1);
     o.y0 = initial_state(L, 3, v);                  /* stack: t, r, opts, y0 (or nil) */
     SimResult *res = vrsh_sim_newresult(L, 1, 2);   /* stack: t, r, opts, y0, result */
+    vrsh_sim_minima(L, 3, -1, v, &o, "simulate");
     RunProgress pr = { L, 0.0, LUA_NOREF, 0, 0 };
     o.progress = run_progress;
     o.progress_ctx = &pr;
     char err[300];
     int st = sim_run(v, r, &o, res, err, sizeof err);
+    if (st == SIM_OK && vrsh_sim_minima_failed(res)) return luaL_error(L, "simulate: out of memory for option 'minima'");
     if (pr.bar != LUA_NOREF) {                      /* the bar, or the message of its failure */
         lua_rawgeti(L, LUA_REGISTRYINDEX, pr.bar);
         luaL_unref(L, LUA_REGISTRYINDEX, pr.bar);
@@ -545,6 +631,26 @@ static void push_points(lua_State *L, const SimResult *res)
     push_list(L, res, "res.points", res->npoint, point_cols, point_entry, NULL);
 }
 
+/* res.minima: {axles =, block =, whole =, blocks = {...}} of option
+ * 'minima', or nil */
+static void push_minima(lua_State *L, const SimResult *res)
+{
+    const AxleMinima *m = ((const LResult *)res)->minima;
+    if (!m || !res->veh) { lua_pushnil(L); return; }
+    lua_createtable(L, 0, 4);
+    lua_createtable(L, m->na, 0);
+    for (int i = 0; i < m->na; i++) { lua_pushinteger(L, m->axle[i] + 1); lua_rawseti(L, -2, i + 1); }
+    make_readonly(L, "res.minima.axles", NULL);
+    lua_setfield(L, -2, "axles");
+    if (m->block) { lua_pushinteger(L, (lua_Integer)m->block); lua_setfield(L, -2, "block"); }
+    vrsh_setnum(L, "whole", m->whole);
+    lua_createtable(L, m->nb > 0x7fffffff ? 0x7fffffff : (int)m->nb, 0);
+    for (size_t b = 0; b < m->nb; b++) { lua_pushnumber(L, m->blocks[b]); lua_rawseti(L, -2, (lua_Integer)b + 1); }
+    make_readonly(L, "res.minima.blocks", NULL);
+    lua_setfield(L, -2, "blocks");
+    make_readonly(L, "res.minima", NULL);
+}
+
 static int r_csv(lua_State *L);
 static int r_series(lua_State *L);
 static int r_columns(lua_State *L);
@@ -612,6 +718,7 @@ static const ResultField fields[] = {
     { "record_every", RF_FN, 0, push_record_every, NULL },
     { "cover", RF_NAME, offsetof(SimResult, cover), NULL, sim_cover_names },
     { "points", RF_TABLE, 0, push_points, NULL },
+    { "minima", RF_TABLE, 0, push_minima, NULL },
     { "truck", RF_KEPT, 0, NULL, NULL },
     { "road", RF_KEPT, 0, NULL, NULL },
 };
@@ -670,6 +777,7 @@ static int r_gc(lua_State *L)
 {
     LResult *u = checkresult(L, 1);
     sim_result_free(&u->res);                     /* twice is harmless */
+    if (u->minima) { axle_minima_free(u->minima); free(u->minima); u->minima = NULL; }
     return 0;
 }
 
@@ -801,29 +909,8 @@ static int r_axle_minima(lua_State *L)
 {
     const char *fn = "result:axle_minima";
     const SimResult *res = checkrecord(L, fn);
-    int axles[VEH_MAXTYRE], na = 0;
-    if (lua_isinteger(L, 2)) {                       /* one axle: as the list {a} */
-        lua_createtable(L, 1, 0);
-        lua_pushvalue(L, 2);
-        lua_rawseti(L, -2, 1);
-        lua_replace(L, 2);
-    }
-    if (!lua_istable(L, 2))
-        return luaL_error(L, "%s: argument 'axles' must be an axle number or a list of them (got %s)", fn,
-                          luaL_typename(L, 2));
-    lua_Integer len = (lua_Integer)lua_rawlen(L, 2);
-    if (len < 1 || len > VEH_MAXTYRE)
-        return luaL_error(L, "%s: argument 'axles' must list 1 to %d axles (got %I)", fn, VEH_MAXTYRE, len);
-    for (lua_Integer i = 1; i <= len; i++) {
-        lua_rawgeti(L, 2, i);
-        int isint = 0;
-        lua_Integer a = lua_tointegerx(L, -1, &isint);
-        if (!isint || a < 1 || a > res->naxle)
-            return luaL_error(L, "%s: axles[%I] must be an axle number 1 .. %d (got %s)", fn, i, res->naxle,
-                              luaL_tolstring(L, -1, NULL));
-        lua_pop(L, 1);
-        axles[na++] = (int)a - 1;
-    }
+    int axles[VEH_MAXTYRE];
+    int na = read_axles(L, 2, res->naxle, axles, fn, "argument 'axles'", "axles");
     size_t block = 0;
     if (!lua_isnoneornil(L, 3)) {
         int isint = 0;

@@ -327,6 +327,50 @@ test("result:axle_minima: the smallest F_a/F_Sa, whole and in blocks, as a Lua l
   fails("result:axle_minima: nothing was recorded %(simulate with record = true%)", nr.axle_minima, nr, 2)
 end)
 
+test("option 'minima': the same minima without a record, in simulate and in a batch's lanes", function()
+  local t = truck.new()
+  local function same(a, b, what)
+    check(a.whole == b.whole and 1 / a.whole == 1 / b.whole, "%s: whole %.17g vs %.17g", what, a.whole, b.whole)
+    check(#a.blocks == #b.blocks, "%s: %d blocks vs %d", what, #a.blocks, #b.blocks)
+    for i = 1, #b.blocks do
+      check(a.blocks[i] == b.blocks[i] and 1 / a.blocks[i] == 1 / b.blocks[i], "%s: block %d", what, i)
+    end
+  end
+  local jobs, want = {}, {}
+  for k, c in ipairs { { "C", 1, 72, { 2, 3 }, 250 }, { "E", 2, 60, { 3, 1, 5 }, 7 }, { "D", 3, 90, 4 } } do
+    local r = road.iso8608 { class = c[1], length = 150, seed = c[2] }
+    local m = { axles = c[4], block = c[5] }
+    local res = simulate(t, r, { speed = c[3], minima = m })      -- with the record: both from the same samples
+    local w, b = res:axle_minima(c[4], c[5])
+    local what = "simulate, class " .. c[1]
+    same(res.minima, { whole = w, blocks = b }, what)
+    check(res.minima.block == c[5] and res.minima.axles[1] == (type(c[4]) == "table" and c[4][1] or c[4]), "%s: fields", what)
+    check(#res.minima.blocks == (c[5] and res.samples // c[5] or 0), "%s: full blocks only", what)
+    want[k] = res.minima
+    for _ = 1, 2 do jobs[#jobs + 1] = { truck = t, road = r, speed = c[3], record = false, minima = m } end
+  end
+  local out = simulate_batch(jobs)
+  for i, res in ipairs(out) do
+    check(res.recorded == 0, "batch job %d: no record", i)
+    same(res.minima, want[(i + 1) // 2], "batch job " .. i)
+  end
+  local plain = simulate(t, road.flat { length = 60 }, { speed = 50, record = false })
+  check(plain.minima == nil, "res.minima is nil without the option")
+  fails("res.minima.blocks is read%-only", function() want[1].blocks[1] = 0 end)
+  local r = road.flat { length = 60 }
+  fails("simulate: option 'minima' must be a table {axles = {...}, block = rows} %(got number%)", simulate, t, r,
+    { speed = 50, minima = 2 })
+  fails("simulate: option 'minima' needs 'axles'", simulate, t, r, { speed = 50, minima = { block = 3 } })
+  fails("simulate: option 'minima.axles'%[2%] must be an axle number 1 %.%. 5 %(got 9%)", simulate, t, r,
+    { speed = 50, minima = { axles = { 1, 9 } } })
+  fails("simulate: option 'minima.block' must be an integer >= 1 samples %(got 0%)", simulate, t, r,
+    { speed = 50, minima = { axles = 2, block = 0 } })
+  fails("simulate: option 'minima': unknown option 'blocks' %(did you mean block%?%)", simulate, t, r,
+    { speed = 50, minima = { axles = 2, blocks = 4 } })
+  fails("simulate_batch: job 2: option 'minima.axles' must be an axle number 1 %.%. 5 %(got 0%)", simulate_batch,
+    { { truck = t, road = r, speed = 50 }, { truck = t, road = r, speed = 50, minima = { axles = 0 } } })
+end)
+
 test("error messages", function()
   local t, r = truck.new(), road.flat { length = 200 }
   local cases = {
