@@ -178,7 +178,25 @@ end
 -- failing gnuplot is reported on stderr (by scenario.wait) and the scenario
 -- goes on.  Every file drawn is added to scenario.plotted (by scenario.wait).
 M.plotted = {}
-local drawing = {}   -- {job =, cfg =, name =, files =} of the plots started, in order
+local drawing = {}   -- {job =, err =, cfg =, name =, files =} of the plots started, in order
+
+-- one plot's end: wait for gnuplot, put the files in place (scenario.plotted)
+-- or report the failure; false when it failed
+local function finish(d)
+  if d.done ~= nil then return d.done end
+  local ok, err = d.err == nil, d.err
+  if ok then ok, err = pcall(d.job.wait, d.job) end
+  d.done = ok
+  if ok then
+    for _, f in ipairs(d.files) do M.plotted[#M.plotted + 1] = f end
+  else
+    local names = {}
+    for k, ext in ipairs(d.cfg.formats) do names[k] = d.name .. "." .. ext end
+    io.stderr:write(d.cfg.name or "scenario", ": no plot ", table.concat(names, ", "), ": ", tostring(err), "\n")
+  end
+  return ok
+end
+
 function M.plot(cfg, name, o)
   local po, files = {}, {}
   for k, v in pairs(o) do po[k] = v end
@@ -187,7 +205,12 @@ function M.plot(cfg, name, o)
   po.size = po.size or { 900, 560 }
   po.wait = false
   local ok, job = pcall(plot.curves, po)
-  drawing[#drawing + 1] = { job = ok and job or nil, err = not ok and job or nil, cfg = cfg, name = name, files = files }
+  local d = { job = ok and job or nil, err = not ok and job or nil, cfg = cfg, name = name, files = files }
+  -- a scenario that fails before scenario.wait still gets its plots, and no
+  -- temporaries: when the state closes this guard (made after gnuplot's
+  -- pipes, so finalized before them) finishes the plot
+  d.guard = setmetatable({}, { __gc = function() finish(d) end })
+  drawing[#drawing + 1] = d
   return ok
 end
 
@@ -197,16 +220,7 @@ function M.wait()
   local failed, list = 0, drawing
   drawing = {}
   for _, d in ipairs(list) do
-    local ok, err = d.err == nil, d.err
-    if ok then ok, err = pcall(d.job.wait, d.job) end
-    if ok then
-      for _, f in ipairs(d.files) do M.plotted[#M.plotted + 1] = f end
-    else
-      failed = failed + 1
-      local names = {}
-      for k, ext in ipairs(d.cfg.formats) do names[k] = d.name .. "." .. ext end
-      io.stderr:write(d.cfg.name or "scenario", ": no plot ", table.concat(names, ", "), ": ", tostring(err), "\n")
-    end
+    if not finish(d) then failed = failed + 1 end
   end
   return failed
 end

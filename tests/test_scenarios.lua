@@ -341,3 +341,32 @@ test("without gnuplot a scenario still writes its tables and says why the plots 
   local msg = table.concat(said)
   check(msg:find("no plot fig8_KT.png", 1, true) and msg:find("gnuplot not found", 1, true), "message: %s", msg)
 end)
+
+test("scenario.plot draws in the background: files after scenario.wait, and after a failure before it", function()
+  local scenario = require "vrsh.scenario"
+  local d = tmpdir()
+  local cfg = { dir = d, formats = { "png", "svg" }, name = "bg" }
+  local n0 = #scenario.plotted
+  check(scenario.plot(cfg, "a", { curves = { { x = { 1, 2, 3 }, y = { 1, 4, 9 } } } }), "started")
+  check(scenario.wait() == 0 and #scenario.plotted == n0 + 2 and is_png(d .. "/a.png"), "drawn and listed after wait")
+  -- a script that fails after starting two plots (one of them failing): at
+  -- exit the good one is in place, the bad one reported, no temporaries
+  local script = d .. "/fails.lua"
+  local f = assert(io.open(script, "w"))
+  f:write(string.format([[
+local S = require "vrsh.scenario"
+local cfg = { dir = %q, formats = { "png", "svg" }, name = "bg" }
+S.plot(cfg, "good", { curves = { { x = { 1, 2, 3 }, y = { 1, 4, 9 } } } })
+S.plot(cfg, "bad", { curves = { { x = { 1, 2 }, y = { 0 / 0, 0 / 0 } } } })
+error("fails before scenario.wait")
+]], d))
+  f:close()
+  local ok = os.execute(VRSH .. ' -q "' .. script .. '" 2>"' .. d .. '/err"')
+  local err = readall(d .. "/err")
+  check(not ok and err:find("fails before scenario.wait", 1, true) and err:find("bg: no plot bad.png, bad.svg", 1, true),
+    "stderr: %s", err)
+  local p = io.popen('ls -A "' .. d .. '"')
+  local names = p:read("a"); p:close()
+  check(is_png(d .. "/good.png") and readall(d .. "/good.svg") and not names:find("tmp") and not names:find("bad"),
+    "files: %s", names)
+end)
