@@ -2,8 +2,10 @@
  * states that reach every arm of the force laws (lift-off, bump stops,
  * friction rates in each branch of tanh, a NaN), four different vehicles of
  * one layout on four roads give model_rhs_road's values to the last bit, for
- * layouts with the padded and the general gather; so does one RK4 step
- * (and its blow-up mask is sim_blown's);
+ * layouts with the padded and the general gather and for one with single
+ * links and tyres among its pairs (D's rows past nlink left alone); so
+ * does one RK4 step, and its blow-up mask is sim_blown's, lane by lane, for
+ * each coordinate at the limit, past it, infinite or NaN;
  * and the layouts that can share lanes are the ones that compile alike.
  * The pool (sim_pool.h): a mixed batch -- two layouts, parameter variants,
  * speeds, roads, flat runs, samples off the step grid, records, comfort
@@ -36,11 +38,11 @@ static double logrand(double lo, double hi)
     return urand() < 0.5 ? -m : m;
 }
 
-static Vehicle *paper(int variant, char *err, size_t errlen)
+/* the paper truck's description with variant's numbers */
+static void paper_desc(int variant, VehDesc *d)
 {
     Truck t;
     truck_default(&t);
-    VehDesc *d = malloc(sizeof *d);
     truck_describe(&t, d);
     for (int i = 0; i < d->nlink; i++) {
         d->link[i].k *= 1.0 + 0.07 * variant;
@@ -55,6 +57,46 @@ static Vehicle *paper(int variant, char *err, size_t errlen)
      * (4 axles): it shares the lanes, not the lanes' statistics plan */
     if (variant == 4)
         for (int i = 0; i < d->ntyre; i++) d->tyre[i].axle = i / 2 < 2 ? i / 2 + 1 : i / 2;
+}
+
+static Vehicle *paper(int variant, char *err, size_t errlen)
+{
+    VehDesc *d = malloc(sizeof *d);
+    paper_desc(variant, d);
+    Vehicle *v = vehicle_new(d, err, errlen);
+    free(d);
+    return v;
+}
+
+/* the paper truck with single elements among its pairs (lanes.c's units
+ * of one element, and its code for a mix): a central link without a stop
+ * before the suspension's (so that D's rows are not in link order), one
+ * with a stop after them, both with friction in variants 0 and 2 only, and
+ * a central tyre on the drive bogie (not every tyre unit a pair) */
+static Vehicle *paper_singles(int variant, char *err, size_t errlen)
+{
+    VehDesc *d = malloc(sizeof *d);
+    paper_desc(variant, d);
+    memmove(&d->link[1], &d->link[0], (size_t)d->nlink * sizeof d->link[0]);
+    d->nlink++;
+    VehLink *a = &d->link[0], *b = &d->link[d->nlink++];
+    vehdesc_link_default(a);
+    snprintf(a->name, sizeof a->name, "c1");
+    snprintf(a->upper, sizeof a->upper, "trailer");
+    snprintf(a->lower, sizeof a->lower, "tractor");
+    a->x = d->link[d->nlink - 2].x + 0.4; a->y = 0.0; a->k = 1e5 * (1.0 + 0.1 * variant); a->c = 2e3;
+    vehdesc_link_default(b);
+    snprintf(b->name, sizeof b->name, "c2");
+    snprintf(b->upper, sizeof b->upper, "tractor");
+    snprintf(b->lower, sizeof b->lower, "axle1");
+    b->x = 0.0; b->y = 0.0; b->k = 5e4; b->c = 1e3 * (1.0 + 0.1 * variant); b->fd = 0.003; b->kbs = 2e6;
+    if (variant % 2 == 0) a->friction = b->friction = 400.0 + 50.0 * variant;
+    VehTyre *t = &d->tyre[d->ntyre++];
+    vehdesc_tyre_default(t);
+    snprintf(t->name, sizeof t->name, "2C");
+    snprintf(t->body, sizeof t->body, "bogie2");
+    t->x = d->tyre[2].x + 0.3; t->y = 0.0; t->track = 0; t->k = 3e5 * (1.0 - 0.05 * variant); t->c = 1e3;
+    t->axle = 2;
     Vehicle *v = vehicle_new(d, err, errlen);
     free(d);
     return v;
@@ -115,7 +157,12 @@ static void compare(Vehicle *const v[LANES], Road *const road[LANES], int trials
             for (int l = 0; l < LANES; l++)
                 y[i][l] = i < n ? logrand(-4, -1.3) : logrand(-4.5, 0.5);
         if (trial == 7) y[n][2] = NAN;               /* a NaN stays in its own lane */
+        /* D's rows past nlink are the caller's (lanes.h: D holds nlink rows) */
+        for (int k = v[0]->nlink; k < VEH_MAXLINK; k++) for (int l = 0; l < LANES; l++) D[k][l] = -7.0;
         lanes_rhs(&lm, &in, y, dy, FT, D);
+        for (int k = v[0]->nlink; k < VEH_MAXLINK; k++)
+            for (int l = 0; l < LANES; l++) if (D[k][l] != -7.0) bad = 1;
+        CHECK(!bad, "trial %d: lanes_rhs wrote D past its nlink rows", trial);
         int blown = lanes_rk4(&lm, h, y, dy, &mid, &in, out);
         CHECK(blown == sim_blown((const double *)out, (size_t)N * LANES),
               "trial %d: lanes_rk4's blow-up mask %d, sim_blown's %d", trial, blown,
@@ -184,6 +231,90 @@ TEST(general_gather_in_lanes_equals_one_run_bit_for_bit)
     CHECK(v[0]->gw == 0, "six tyres on one body use the general gather (gw %d)", v[0]->gw);
     compare(v, r, 400);
     for (int l = 0; l < LANES; l++) { vehicle_unref(v[l]); road_free(r[l]); }
+}
+
+TEST(single_links_and_tyres_in_lanes_equal_one_run_bit_for_bit)
+{
+    char err[300];
+    Vehicle *v[LANES];
+    Road *r[LANES];
+    for (int l = 0; l < LANES; l++) {
+        v[l] = paper_singles(l, err, sizeof err);
+        r[l] = random_road(0.06, err, sizeof err);
+        CHECK(v[l] && r[l], "%s", err);
+        if (!v[l] || !r[l]) return;
+    }
+    for (int l = 1; l < LANES; l++) CHECK(lanes_compatible(v[0], v[l]), "variant %d shares the layout", l);
+    /* what the vehicle is for: units of one element among the pairs, and
+     * suspension links whose D rows are not their link numbers */
+    int lsingle = 0, tsingle = 0, tpair = 0;
+    for (int k = 0; k < v[0]->nlunit; k++) lsingle += !v[0]->lu[k].pair;
+    for (int k = 0; k < v[0]->ntunit; k++) { tsingle += !v[0]->tu[k].pair; tpair += v[0]->tu[k].pair; }
+    CHECK(lsingle == 2 && tsingle == 1 && tpair == 5, "units of one element: %d links, %d tyres", lsingle, tsingle);
+    CHECK(v[0]->nsusp == 7 && v[0]->susp_link[0] == 1 && v[0]->susp_link[6] == 9,
+          "suspension links %d, the first %d", v[0]->nsusp, v[0]->susp_link[0]);
+    compare(v, r, 400);
+    for (int l = 0; l < LANES; l++) { vehicle_unref(v[l]); road_free(r[l]); }
+}
+
+/* lanes_rk4's blow-up mask, lane by lane and coordinate by coordinate: with
+ * h = 0 the new state is the old one to the bit (y + 0 x), so a coordinate
+ * of one lane can be put at the limit (SIM_BLOWUP itself is within), just
+ * past it, at +-inf or NaN; the mask must be that lane's bit or none, and
+ * sim_blown of the new state must agree */
+static void blow_up_masks(Vehicle *const v[LANES], Road *const road[LANES])
+{
+    LaneModel lm;
+    Model m[LANES];
+    CHECK(lanemodel_init(&lm, v[0]) == 0, "out of memory");
+    for (int l = 0; l < LANES; l++) {
+        model_init(&m[l], v[l], road[l], 12.0 + 3.0 * l);
+        lanemodel_set(&lm, l, &m[l]);
+    }
+    const int N = v[0]->nstate, n = v[0]->ndof;
+    const double B = SIM_BLOWUP, past = nextafter(SIM_BLOWUP, INFINITY);
+    const double val[] = { B, -B, past, -past, INFINITY, -INFINITY, NAN };
+    const int over[] = { 0, 0, 1, 1, 1, 1, 1 };
+    static LaneRoad in;
+    double t[LANES], h[LANES] = { 0 };
+    for (int l = 0; l < LANES; l++) t[l] = 2.0 + l;
+    lanes_road(&lm, t, &in);
+    vlane y0[VEH_MAXSTATE];
+    for (int i = 0; i < N; i++)
+        for (int l = 0; l < LANES; l++) y0[i][l] = i < n ? logrand(-4, -2) : logrand(-3, -1);
+    int fails = 0;
+    for (int i = 0; i < N; i++)
+        for (int l = 0; l < LANES; l++)
+            for (int k = 0; k < (int)(sizeof val / sizeof val[0]); k++) {
+                vlane y[VEH_MAXSTATE], k1[VEH_MAXSTATE], out[VEH_MAXSTATE];
+                memcpy(y, y0, sizeof y);
+                y[i][l] = val[k];
+                lanes_rhs(&lm, &in, y, k1, NULL, NULL);
+                int got = lanes_rk4(&lm, h, y, k1, &in, &in, out), want = over[k] << l;
+                int sb = sim_blown((const double *)out, (size_t)N * LANES);
+                if ((got != want || sb != want) && fails++ < 3)
+                    CHECK(0, "coordinate %d of lane %d at %g: mask %d, sim_blown %d, expected %d", i, l, val[k],
+                          got, sb, want);
+            }
+    CHECK(!fails, "%d masks wrong", fails);
+    lanemodel_free(&lm);
+}
+
+TEST(blow_up_mask_lane_by_lane_at_every_coordinate)
+{
+    char err[300];
+    Vehicle *p[LANES], *b[LANES];
+    Road *r[LANES];
+    for (int l = 0; l < LANES; l++) {
+        p[l] = paper(l, err, sizeof err);
+        b[l] = beam(6, l, err, sizeof err);
+        r[l] = random_road(0.03, err, sizeof err);
+        CHECK(p[l] && b[l] && r[l], "%s", err);
+        if (!p[l] || !b[l] || !r[l]) return;
+    }
+    blow_up_masks(p, r);   /* the padded gather */
+    blow_up_masks(b, r);   /* the general one */
+    for (int l = 0; l < LANES; l++) { vehicle_unref(p[l]); vehicle_unref(b[l]); road_free(r[l]); }
 }
 
 TEST(only_layouts_that_compile_alike_share_lanes)
@@ -368,6 +499,8 @@ int main(void)
 {
     RUN(paper_truck_variants_in_lanes_equal_one_run_bit_for_bit);
     RUN(general_gather_in_lanes_equals_one_run_bit_for_bit);
+    RUN(single_links_and_tyres_in_lanes_equal_one_run_bit_for_bit);
+    RUN(blow_up_mask_lane_by_lane_at_every_coordinate);
     RUN(only_layouts_that_compile_alike_share_lanes);
     RUN(pool_gives_every_job_sim_runs_result_bit_for_bit);
     RUN(pool_reports_the_lowest_failing_job);
