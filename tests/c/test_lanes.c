@@ -133,16 +133,25 @@ static Road *random_road(double amp, char *err, size_t errlen)
     return road;
 }
 
+/* lm's lanes: vehicle v[l] on road[l] at speed v0 + dv l, the models in m; 0 when out of memory */
+static int lanes_of(LaneModel *lm, Model m[LANES], Vehicle *const v[LANES], Road *const road[LANES], double v0,
+                    double dv)
+{
+    CHECK(lanemodel_init(lm, v[0]) == 0, "out of memory");
+    if (!lm->mem) return -1;
+    for (int l = 0; l < LANES; l++) {
+        model_init(&m[l], v[l], road[l], v0 + dv * l);
+        lanemodel_set(lm, l, &m[l]);
+    }
+    return 0;
+}
+
 /* lanes against one run at a time on `trials` random states */
 static void compare(Vehicle *const v[LANES], Road *const road[LANES], int trials)
 {
     LaneModel lm;
     Model m[LANES];
-    CHECK(lanemodel_init(&lm, v[0]) == 0, "out of memory");
-    for (int l = 0; l < LANES; l++) {
-        model_init(&m[l], v[l], road[l], 10.0 + 5.0 * l);
-        lanemodel_set(&lm, l, &m[l]);
-    }
+    if (lanes_of(&lm, m, v, road, 10.0, 5.0) != 0) return;
     const int N = v[0]->nstate, n = v[0]->ndof, T = v[0]->ntyre, S = v[0]->nsusp;
     int bad = 0;
     static LaneRoad in, mid;
@@ -200,51 +209,57 @@ static void compare(Vehicle *const v[LANES], Road *const road[LANES], int trials
     lanemodel_free(&lm);
 }
 
-TEST(paper_truck_variants_in_lanes_equal_one_run_bit_for_bit)
+/* four vehicles, variants 0 .. 3 of make, on four random roads of
+ * amplitude amp (flat: lane 3's road flat, NULL); 0 when one is missing */
+typedef Vehicle *(*MakeVehicle)(int variant, char *err, size_t errlen);
+static int four(MakeVehicle make, double amp, int flat, Vehicle *v[LANES], Road *r[LANES])
 {
     char err[300];
+    int ok = 1;
+    for (int l = 0; l < LANES; l++) {
+        v[l] = make(l, err, sizeof err);
+        r[l] = flat && l == 3 ? NULL : random_road(amp, err, sizeof err);
+        CHECK(v[l] && (r[l] || (flat && l == 3)), "%s", err);
+        ok &= v[l] && (r[l] || (flat && l == 3));
+    }
+    for (int l = 1; l < LANES && ok; l++) CHECK(lanes_compatible(v[0], v[l]), "variant %d shares the layout", l);
+    return ok;
+}
+
+static void free_four(Vehicle *v[LANES], Road *r[LANES])
+{
+    for (int l = 0; l < LANES; l++) { vehicle_unref(v[l]); road_free(r[l]); }
+}
+
+static Vehicle *beam6(int variant, char *err, size_t errlen) { return beam(6, variant, err, errlen); }
+
+TEST(paper_truck_variants_in_lanes_equal_one_run_bit_for_bit)
+{
     Vehicle *v[LANES];
     Road *r[LANES];
-    for (int l = 0; l < LANES; l++) {
-        v[l] = paper(l, err, sizeof err);
-        r[l] = random_road(0.06, err, sizeof err);
-        CHECK(v[l] && r[l], "%s", err);
-        if (!v[l] || !r[l]) return;
+    if (four(paper, 0.06, 0, v, r)) {
+        CHECK(v[0]->gw == 3 || v[0]->gw == 4, "the paper truck uses the padded gather (gw %d)", v[0]->gw);
+        compare(v, r, 400);
     }
-    CHECK(v[0]->gw == 3 || v[0]->gw == 4, "the paper truck uses the padded gather (gw %d)", v[0]->gw);
-    for (int l = 1; l < LANES; l++) CHECK(lanes_compatible(v[0], v[l]), "variant %d shares the layout", l);
-    compare(v, r, 400);
-    for (int l = 0; l < LANES; l++) { vehicle_unref(v[l]); road_free(r[l]); }
+    free_four(v, r);
 }
 
 TEST(general_gather_in_lanes_equals_one_run_bit_for_bit)
 {
-    char err[300];
     Vehicle *v[LANES];
     Road *r[LANES];
-    for (int l = 0; l < LANES; l++) {
-        v[l] = beam(6, l, err, sizeof err);
-        r[l] = l == 3 ? NULL : random_road(0.03, err, sizeof err);   /* lane 3: a flat road */
-        CHECK(v[l] && (r[l] || l == 3), "%s", err);
-        if (!v[l]) return;
+    if (four(beam6, 0.03, 1, v, r)) {   /* lane 3: a flat road */
+        CHECK(v[0]->gw == 0, "six tyres on one body use the general gather (gw %d)", v[0]->gw);
+        compare(v, r, 400);
     }
-    CHECK(v[0]->gw == 0, "six tyres on one body use the general gather (gw %d)", v[0]->gw);
-    compare(v, r, 400);
-    for (int l = 0; l < LANES; l++) { vehicle_unref(v[l]); road_free(r[l]); }
+    free_four(v, r);
 }
 
 TEST(single_links_and_tyres_in_lanes_equal_one_run_bit_for_bit)
 {
-    char err[300];
     Vehicle *v[LANES];
     Road *r[LANES];
-    for (int l = 0; l < LANES; l++) {
-        v[l] = paper_singles(l, err, sizeof err);
-        r[l] = random_road(0.06, err, sizeof err);
-        CHECK(v[l] && r[l], "%s", err);
-        if (!v[l] || !r[l]) return;
-    }
-    for (int l = 1; l < LANES; l++) CHECK(lanes_compatible(v[0], v[l]), "variant %d shares the layout", l);
+    if (!four(paper_singles, 0.06, 0, v, r)) { free_four(v, r); return; }
     /* what the vehicle is for: units of one element among the pairs, and
      * suspension links whose D rows are not their link numbers */
     int lsingle = 0, tsingle = 0, tpair = 0;
@@ -254,7 +269,7 @@ TEST(single_links_and_tyres_in_lanes_equal_one_run_bit_for_bit)
     CHECK(v[0]->nsusp == 7 && v[0]->susp_link[0] == 1 && v[0]->susp_link[6] == 9,
           "suspension links %d, the first %d", v[0]->nsusp, v[0]->susp_link[0]);
     compare(v, r, 400);
-    for (int l = 0; l < LANES; l++) { vehicle_unref(v[l]); road_free(r[l]); }
+    free_four(v, r);
 }
 
 /* lanes_rk4's blow-up mask, lane by lane and coordinate by coordinate: with
@@ -266,11 +281,7 @@ static void blow_up_masks(Vehicle *const v[LANES], Road *const road[LANES])
 {
     LaneModel lm;
     Model m[LANES];
-    CHECK(lanemodel_init(&lm, v[0]) == 0, "out of memory");
-    for (int l = 0; l < LANES; l++) {
-        model_init(&m[l], v[l], road[l], 12.0 + 3.0 * l);
-        lanemodel_set(&lm, l, &m[l]);
-    }
+    if (lanes_of(&lm, m, v, road, 12.0, 3.0) != 0) return;
     const int N = v[0]->nstate, n = v[0]->ndof;
     const double B = SIM_BLOWUP, past = nextafter(SIM_BLOWUP, INFINITY);
     const double val[] = { B, -B, past, -past, INFINITY, -INFINITY, NAN };
@@ -302,19 +313,12 @@ static void blow_up_masks(Vehicle *const v[LANES], Road *const road[LANES])
 
 TEST(blow_up_mask_lane_by_lane_at_every_coordinate)
 {
-    char err[300];
-    Vehicle *p[LANES], *b[LANES];
+    Vehicle *v[LANES];
     Road *r[LANES];
-    for (int l = 0; l < LANES; l++) {
-        p[l] = paper(l, err, sizeof err);
-        b[l] = beam(6, l, err, sizeof err);
-        r[l] = random_road(0.03, err, sizeof err);
-        CHECK(p[l] && b[l] && r[l], "%s", err);
-        if (!p[l] || !b[l] || !r[l]) return;
-    }
-    blow_up_masks(p, r);   /* the padded gather */
-    blow_up_masks(b, r);   /* the general one */
-    for (int l = 0; l < LANES; l++) { vehicle_unref(p[l]); vehicle_unref(b[l]); road_free(r[l]); }
+    if (four(paper, 0.03, 0, v, r)) blow_up_masks(v, r);    /* the padded gather */
+    free_four(v, r);
+    if (four(beam6, 0.03, 1, v, r)) blow_up_masks(v, r);    /* the general one */
+    free_four(v, r);
 }
 
 TEST(only_layouts_that_compile_alike_share_lanes)
