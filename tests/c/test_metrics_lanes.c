@@ -5,8 +5,8 @@
  * and attached again in the middle (as an off-grid sample does, fed by
  * metrics_add in between) and new runs started in a lane, across many
  * buffer flushes; every count (the samples, zeros, overflows, bumps and
- * each histogram bin) and every sum and extreme equal to the bit, for axles
- * of one pair each and for a regrouped tandem. */
+ * each histogram bin) equal, and every sum and extreme equal to the bit (a
+ * NaN to a NaN), for axles of one pair each and for a regrouped tandem. */
 #include "ctest.h"
 #include "metrics_lanes.h"
 #include "truck.h"
@@ -49,7 +49,10 @@ static double force(double Fs)
     return 3.0 * Fs * urand();
 }
 
-static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+/* the same bits, or both NaN: which NaN an add of two NaNs keeps depends on
+ * the operands' order the compiler picks (-O0 and -O2 differ: +inf + -inf
+ * in an axle's sum), which C leaves open */
+static int same_bits(double a, double b) { return (isnan(a) && isnan(b)) || memcmp(&a, &b, sizeof a) == 0; }
 
 /* m (the lanes') equals ref (metrics_add's) in everything the factors read and count */
 static int same_metrics(const Metrics *m, const Metrics *ref)
