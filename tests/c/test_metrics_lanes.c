@@ -159,7 +159,7 @@ TEST(lanes_statistics_equal_metrics_add_bit_for_bit)
     metrics_free(&m);
     metrics_lanes_free(&probe);
     if (!worth) {
-        printf("# no AVX2: the lanes' statistics are not used (metrics_lanes_attach declines)\n");
+        printf("# no AVX2 (or a build without the clones): metrics_lanes_attach declines every run\n");
     } else {
         lanes_against_metrics_add(v, 6000);   /* five axles of one pair each */
         lanes_against_metrics_add(w, 6000);   /* the tandem: an axle of two pairs */
