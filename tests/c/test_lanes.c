@@ -5,7 +5,8 @@
  * layouts with the padded and the general gather and for one with single
  * links and tyres among its pairs (D's rows past nlink left alone); so
  * does one RK4 step, and its blow-up mask is sim_blown's, lane by lane, for
- * each coordinate at the limit, past it, infinite or NaN;
+ * each coordinate at the limit, past it, infinite or NaN (and sim_blown's
+ * at every length and position);
  * and the layouts that can share lanes are the ones that compile alike.
  * The pool (sim_pool.h): a mixed batch -- two layouts, parameter variants,
  * speeds, roads, flat runs, samples off the step grid, records, comfort
@@ -321,6 +322,27 @@ TEST(blow_up_mask_lane_by_lane_at_every_coordinate)
     free_four(v, r);
 }
 
+/* sim_blown itself, at every length to 40 (the AVX2 loop's two vectors a
+ * turn, its one-vector rest and the scalar tail; the SSE2 build's pairs)
+ * and every position: the position mod 4's bit, or none */
+TEST(sim_blown_at_every_length_and_position)
+{
+    const double B = SIM_BLOWUP, past = nextafter(SIM_BLOWUP, INFINITY);
+    const double val[] = { B, -B, past, -past, INFINITY, -INFINITY, NAN };
+    const int over[] = { 0, 0, 1, 1, 1, 1, 1 };
+    double y[40];
+    int fails = 0;
+    for (int n = 1; n <= 40; n++)
+        for (int i = 0; i < n; i++)
+            for (int k = 0; k < (int)(sizeof val / sizeof val[0]); k++) {
+                for (int j = 0; j < n; j++) y[j] = 0.5 * B * (j % 2 ? -1.0 : 1.0);
+                y[i] = val[k];
+                int got = sim_blown(y, (size_t)n), want = over[k] << (i & 3);
+                if (got != want && fails++ < 3) CHECK(0, "n %d, y[%d] = %g: %d, expected %d", n, i, val[k], got, want);
+            }
+    CHECK(!fails, "%d masks wrong", fails);
+}
+
 TEST(only_layouts_that_compile_alike_share_lanes)
 {
     char err[300];
@@ -505,6 +527,7 @@ int main(void)
     RUN(general_gather_in_lanes_equals_one_run_bit_for_bit);
     RUN(single_links_and_tyres_in_lanes_equal_one_run_bit_for_bit);
     RUN(blow_up_mask_lane_by_lane_at_every_coordinate);
+    RUN(sim_blown_at_every_length_and_position);
     RUN(only_layouts_that_compile_alike_share_lanes);
     RUN(pool_gives_every_job_sim_runs_result_bit_for_bit);
     RUN(pool_reports_the_lowest_failing_job);
