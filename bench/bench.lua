@@ -61,6 +61,20 @@ end
 local NCORES = cores()
 -- what the sections measured for issue 18's targets (section "T" below)
 local got = {}
+-- the old hand-written code's RK4 loop alone, x real time (bench_core),
+-- taken just before and after a figure that is scaled by it: the VM's
+-- speed changes by half within seconds, so a figure is set against the
+-- old code's rate of the same moment (nil without bench_core)
+local function old_rate()
+  local out = sh("BENCH_CORE_ONLY=old build/bench/bench_core 2>/dev/null")
+  return tonumber(out:match("paper_rk4_x_realtime%s+(%S+)"))
+end
+local function beside(f)
+  local o1 = old_rate()
+  local a, b, c = f()
+  local o2 = old_rate()
+  return a, b, c, o1 and o2 and 0.5 * (o1 + o2)
+end
 local HZ = tonumber(sh("getconf CLK_TCK 2>/dev/null"):match("%d+")) or 100
 
 -- CPU seconds the whole machine has been busy (all processes, /proc/stat)
@@ -103,7 +117,16 @@ if want(1) then
   for _, rec in ipairs { true, false } do
     local w, c, res = timeit(REPS, one { record = rec })
     local tag = rec and "record on" or "record off"
-    if not rec then got.one = res.duration / w end
+    if not rec then
+      got.one = res.duration / w
+      -- each run beside the old code's rate of its moment
+      local ratios = {}
+      for i = 1, REPS do
+        local wi, _, ri, o = beside(function() return timeit(1, one { record = false }) end)
+        if o then ratios[i] = ri.duration / wi / o end
+      end
+      if #ratios > 0 then got.one_ratio = median(ratios) end
+    end
     row("1 one run", fmt("simulated s per wall s, %s", tag), fmt("%.0f (cpu: %.0f)", res.duration / w, res.duration / c))
     if rec then
       row("1 one run", "RHS evaluations per simulated s", fmt("%.0f", res.rhs_calls / res.duration))
@@ -231,7 +254,7 @@ if want(4) then
       { fmt("lanes, %d workers", NCORES), { workers = NCORES } },
     }
     local reps = math.max(1, REPS // 2 + 1)
-    local ws, cs, res = {}, {}, {}
+    local ws, cs, res, rs = {}, {}, {}, {}
     local others_t, others_cpu = 0, 0     -- other processes' CPU during the parallel runs
     for k = 1, #CONF do ws[k], cs[k] = {}, {} end
     for i = 1, reps do
@@ -239,7 +262,12 @@ if want(4) then
         local o = { quiet = true }
         for key, v in pairs(c[2]) do o[key] = v end
         local b0 = busy()
-        local w, cpu, r = timeit(1, function() return simulate_batch(jobs, o) end)
+        local w, cpu, r, old = beside(function() return timeit(1, function() return simulate_batch(jobs, o) end) end)
+        if k == 2 and old then
+          rs[i] = 0
+          for j = 1, #jobs do rs[i] = rs[i] + r[j].duration end
+          rs[i] = rs[i] / w / old
+        end
         if k == #CONF then others_cpu, others_t = others_cpu + math.max(0, busy() - b0 - cpu), others_t + w end
         ws[k][i], cs[k][i], res[k] = w, cpu, r
       end
@@ -258,12 +286,12 @@ if want(4) then
     local d = ndiff(res[1], res[2]) + ndiff(res[1], res[3])
     row("4 batch", fmt("%s: results with lanes and workers identical to one at a time", name),
       d == 0 and "yes (every factor bit for bit)" or fmt("NO: %d values differ", d))
-    return sim / w[2], sim / w[3]
+    return sim / w[2], sim / w[3], #rs > 0 and median(rs) or nil
   end
   row("4 batch", "the runs", "5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off")
-  local paper, paper2 = batch("paper truck", T)
+  local paper, paper2, ratio = batch("paper truck", T)
   local six = batch("tractor6", truck.new("tractor6"))
-  got.batch, got.batch2, got.six = paper, paper2, six / paper
+  got.batch, got.batch2, got.six, got.batch_ratio = paper, paper2, six / paper, ratio
   row("4 batch", "tractor6 / paper truck, x real time per core with lanes", fmt("%.2f", six / paper))
 end
 
@@ -422,6 +450,13 @@ if got.old then
   end
   target("one run, record off, >= 2500x there", got.one, 2500 * f, true)
   target("batch of 200, 1 worker, >= 5000x there", got.batch, 5000 * f, true)
+  -- the same against the old code's rate beside each run (median of the runs)
+  local function against(what, have, want)
+    if not have then return end
+    row("T targets", what, fmt("%.2fx the old code against %.2fx: %s", have, want, have >= want and "met" or "not met"))
+  end
+  against("one run, record off, each run beside the old code (2500 / 1759)", got.one_ratio, 2500 / 1759)
+  against("batch of 200, 1 worker, each run beside the old code (5000 / 1759)", got.batch_ratio, 5000 / 1759)
   local function ratio(what, have, want)
     if not have then return end
     row("T targets", what, fmt("%.2f: %s", have, have >= want and "met" or "not met"))

@@ -156,6 +156,17 @@ int main(void)
     model_init(&m, veh, r, v);
     Paper old;
     if (paper_init(&old, &t, r, v, err, sizeof err) != 0) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
+    /* BENCH_CORE_ONLY=old: the old code's RK4 loop alone, best of three
+     * short runs (bench.lua measures it beside each figure it scales) */
+    const char *only = getenv("BENCH_CORE_ONLY");
+    if (only && strcmp(only, "old") == 0) {
+        double best = 0.0, sim = 20.0;
+        for (int rep = 0; rep < 3; rep++) best = fmax(best, sim / rk4_paper(&old, sim));
+        printf("paper_rk4_x_realtime %.0f\n", best);
+        road_free(r);
+        vehicle_unref(veh);
+        return 0;
+    }
 
     /* a trajectory by classic RK4 at 1 ms over 1000 m; keep NST states */
     static double ys[NST][NS], ts[NST];
