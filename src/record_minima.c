@@ -37,8 +37,9 @@ static void add(AxleMinima *a, const double *F, int grow)
 {
     double x = 0.0;
     for (int i = 0; i < a->na; i++) {
-        double s = 0.0;
-        for (int j = a->first[i]; j < a->first[i + 1]; j++) s = j == a->first[i] ? F[a->tyre[j]] : s + F[a->tyre[j]];
+        /* from the first tyre's force, not 0 + it (every axle has a tyre) */
+        double s = F[a->tyre[a->first[i]]];
+        for (int j = a->first[i] + 1; j < a->first[i + 1]; j++) s += F[a->tyre[j]];
         double q = s / a->Fs[i];
         x = i == 0 ? q : (x < q ? x : q);
     }
