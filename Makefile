@@ -66,7 +66,7 @@ $(B)/%.o: src/%.c $(wildcard src/*.h) | $(B)/.dir $(NEED_PKGS)
 
 # lanes.c, model.c and sim.c pass vectors between inlined static helpers; GCC
 # notes that the ABI of such calls changed in GCC 4.6, which no call here crosses
-$(B)/lanes.o $(B)/model.o $(B)/sim.o: ALL_CFLAGS += -Wno-psabi
+$(B)/lanes.o $(B)/model.o $(B)/model_road.o $(B)/sim.o: ALL_CFLAGS += -Wno-psabi
 
 need-packages:
 	@echo "vrsh: the build needs $(PKGS) with their headers, which pkg-config does not find;" >&2

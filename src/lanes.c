@@ -400,25 +400,15 @@ void lanes_road_lane(const LaneModel *lm, int l, double t, LaneRoad *in)
     }
 }
 
-/* A vlane from 4 doubles anywhere (an unaligned load). */
-LANES_INLINE vlane load4(const double *p)
-{
-    vlane x;
-    memcpy(&x, p, sizeof x);
-    return x;
-}
-
-typedef long long vsel __attribute__((vector_size(LANES * sizeof(long long))));
-
 /* the transpose of rows a0..a3: t[j] = (a0[j], a1[j], a2[j], a3[j]) */
 LANES_INLINE void transpose4(vlane a0, vlane a1, vlane a2, vlane a3, vlane t[4])
 {
-    vlane e0 = __builtin_shuffle(a0, a1, (vsel){ 0, 4, 2, 6 }), o0 = __builtin_shuffle(a0, a1, (vsel){ 1, 5, 3, 7 });
-    vlane e1 = __builtin_shuffle(a2, a3, (vsel){ 0, 4, 2, 6 }), o1 = __builtin_shuffle(a2, a3, (vsel){ 1, 5, 3, 7 });
-    t[0] = __builtin_shuffle(e0, e1, (vsel){ 0, 1, 4, 5 });
-    t[2] = __builtin_shuffle(e0, e1, (vsel){ 2, 3, 6, 7 });
-    t[1] = __builtin_shuffle(o0, o1, (vsel){ 0, 1, 4, 5 });
-    t[3] = __builtin_shuffle(o0, o1, (vsel){ 2, 3, 6, 7 });
+    vlane e0 = __builtin_shuffle(a0, a1, (vmask){ 0, 4, 2, 6 }), o0 = __builtin_shuffle(a0, a1, (vmask){ 1, 5, 3, 7 });
+    vlane e1 = __builtin_shuffle(a2, a3, (vmask){ 0, 4, 2, 6 }), o1 = __builtin_shuffle(a2, a3, (vmask){ 1, 5, 3, 7 });
+    t[0] = __builtin_shuffle(e0, e1, (vmask){ 0, 1, 4, 5 });
+    t[2] = __builtin_shuffle(e0, e1, (vmask){ 2, 3, 6, 7 });
+    t[1] = __builtin_shuffle(o0, o1, (vmask){ 0, 1, 4, 5 });
+    t[3] = __builtin_shuffle(o0, o1, (vmask){ 2, 3, 6, 7 });
 }
 
 /* both tracks' cubics (road_eval2's) in every lane at tt: p[l] points to
@@ -428,8 +418,8 @@ LANES_INLINE void piece_v(const double *p0, const double *p1, const double *p2, 
                           vlane *h0, vlane *dh0, vlane *h1, vlane *dh1)
 {
     vlane lo[4], hi[4];
-    transpose4(load4(p0), load4(p1), load4(p2), load4(p3), lo);
-    transpose4(load4(p0 + 4), load4(p1 + 4), load4(p2 + 4), load4(p3 + 4), hi);
+    transpose4(vload(p0), vload(p1), vload(p2), vload(p3), lo);
+    transpose4(vload(p0 + 4), vload(p1 + 4), vload(p2 + 4), vload(p3 + 4), hi);
     *h0 = lo[0] + tt * (lo[2] + tt * (hi[0] + tt * hi[2]));
     *dh0 = lo[2] + tt * (2.0 * hi[0] + tt * 3.0 * hi[2]);
     *h1 = lo[1] + tt * (lo[3] + tt * (hi[1] + tt * hi[3]));
@@ -448,7 +438,7 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
     const vlane V = lm->rv, inv_dx = lm->rinv_dx, dx = lm->rdx, umax = lm->rumax;
     const vmask live = lm->rlive;   /* others: speed 0, harmless numbers */
     const vlane zero = splat(0.0);
-    vlane tl = load4(t);
+    vlane tl = vload(t);
     vlane vt = V * tl;
     for (int u = 0; u < v->ntunit; u++) {
         const int k = v->tu[u].e;
@@ -463,10 +453,10 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
         vlane kk = us + 0x1p52, ri = kk - 0x1p52;
         vmask up = ri > us;
         vlane fi = ri - (vlane)((vbits)up & (vbits)splat(1.0));
-        vsel i = ((vsel)kk - 0x4330000000000000LL) + up;
+        vmask i = ((vmask)kk - 0x4330000000000000LL) + up;
         vlane tt = (us - fi) * dx;
         /* the pieces' addresses, cf + 8 i, in one vector of integers */
-        vsel a = lm->rcf + (i << 6);
+        vmask a = lm->rcf + (i << 6);
         const double *p0 = (const double *)(intptr_t)a[0], *p1 = (const double *)(intptr_t)a[1];
         const double *p2 = (const double *)(intptr_t)a[2], *p3 = (const double *)(intptr_t)a[3];
         vlane h0, dh0, h1, dh1;

@@ -85,8 +85,7 @@ static inline void add_chan(Metrics *m, int c, double F)
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
 #define METRICS_AVX2 1
 #include <immintrin.h>
-typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
-typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));   /* 0 or all bits */
+#include "vmath.h"
 typedef int v4i __attribute__((vector_size(4 * sizeof(int))));
 
 /* add_chan for channels c..c+3 at a time, branch-free: a lane's select of
@@ -100,12 +99,12 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
     double *sumsq = m->sumsq, *min = m->min, *max = m->max, *dmax = m->dmax;
     size_t *zeros = m->zeros, *over = m->over, *bump = m->bump;
     const int np = m->npad, nsp = m->nspad;
-    const v4d nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
+    const vlane nb = { METRICS_NBINS, METRICS_NBINS, METRICS_NBINS, METRICS_NBINS };
     const v4i rows = { 0, METRICS_HROW, 2 * METRICS_HROW, 3 * METRICS_HROW };   /* the four channels' rows */
     uint32_t *row = m->hist;
     for (int c = 0; c < np; c += 4, row += 4 * METRICS_HROW) {
-        v4d f, fs, inv, sq, mn, mx;
-        v4m zs, ov;
+        vlane f, fs, inv, sq, mn, mx;
+        vlane_mask zs, ov;
         memcpy(&f, F + c, sizeof f);
         memcpy(&fs, Fs + c, sizeof fs);
         memcpy(&inv, inv_bin_Fs + c, sizeof inv);
@@ -114,17 +113,17 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
         memcpy(&mx, max + c, sizeof mx);
         memcpy(&zs, zeros + c, sizeof zs);
         memcpy(&ov, over + c, sizeof ov);
-        v4d e = f - fs;
+        vlane e = f - fs;
         sq += e * e;
         /* minpd, maxpd: f < mn ? f : mn and f > mx ? f : mx, add_chan's "if" */
-        mn = (v4d)_mm256_min_pd((__m256d)f, (__m256d)mn);
-        mx = (v4d)_mm256_max_pd((__m256d)f, (__m256d)mx);
-        v4m zero = (v4m)(f <= 0.0);
-        v4d u = f * inv;
-        v4m below = (v4m)(u < nb), bin = below & ~zero;
+        mn = (vlane)_mm256_min_pd((__m256d)f, (__m256d)mn);
+        mx = (vlane)_mm256_max_pd((__m256d)f, (__m256d)mx);
+        vlane_mask zero = (vlane_mask)(f <= 0.0);
+        vlane u = f * inv;
+        vlane_mask below = (vlane_mask)(u < nb), bin = below & ~zero;
         zs -= zero;
         ov -= ~below & ~zero;
-        v4i ix = __builtin_convertvector((v4d)(((v4m)u & bin) | ((v4m)nb & ~bin)), v4i) + rows;
+        v4i ix = __builtin_convertvector((vlane)(((vlane_mask)u & bin) | ((vlane_mask)nb & ~bin)), v4i) + rows;
         row[(uint32_t)ix[0]]++;
         row[(uint32_t)ix[1]]++;
         row[(uint32_t)ix[2]]++;
@@ -136,14 +135,14 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
         memcpy(over + c, &ov, sizeof ov);
     }
     for (int k = 0; k < nsp; k += 4) {
-        v4d d, fd, dm;
-        v4m bu;
+        vlane d, fd, dm;
+        vlane_mask bu;
         memcpy(&d, D + k, sizeof d);
         memcpy(&fd, fdk + k, sizeof fd);
         memcpy(&dm, dmax + k, sizeof dm);
         memcpy(&bu, bump + k, sizeof bu);
-        bu -= (v4m)(d > fd);
-        dm = (v4d)_mm256_max_pd((__m256d)d, (__m256d)dm);
+        bu -= (vlane_mask)(d > fd);
+        dm = (vlane)_mm256_max_pd((__m256d)d, (__m256d)dm);
         memcpy(dmax + k, &dm, sizeof dm);
         memcpy(bump + k, &bu, sizeof bu);
     }

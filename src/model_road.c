@@ -4,19 +4,11 @@
  * by tyre.  Every value is road_eval's, to the last bit (tested in
  * tests/c/test_lanes_road.c); lanes.c reads the same for four runs at once. */
 #include "model.h"
+#include "vmath.h"
 #include <string.h>
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
-#define ROAD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define ROAD_CLONES
-#endif
 
 typedef double v2d __attribute__((vector_size(2 * sizeof(double))));
 typedef long long v2i __attribute__((vector_size(2 * sizeof(long long))));
-typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
-typedef long long v4l __attribute__((vector_size(4 * sizeof(long long))));
-#define ROAD_INLINE static inline __attribute__((always_inline))
 
 /* the road under tyre k at x: height and slope (footprint: the mean and its rate) */
 static inline void tyre_road(const Vehicle *v, const Road *r, int k, double x, double *h, double *dh)
@@ -65,14 +57,14 @@ typedef struct RoadNums {
     const double *cf;
 } RoadNums;
 
-ROAD_INLINE RoadNums road_nums(const Road *road)
+VMATH_INLINE RoadNums road_nums(const Road *road)
 {
     return (RoadNums){ road->inv_dx, road->dx, (double)(long long)(road->n - 1),
                        { road->h[0][road->n - 1], road->h[1][road->n - 1] }, road->cf };
 }
 
 /* road_eval2 at x, inline: both tracks in one pair of doubles */
-ROAD_INLINE void eval_pair(const RoadNums *R, double x, v2d *h, v2d *dh)
+VMATH_INLINE void eval_pair(const RoadNums *R, double x, v2d *h, v2d *dh)
 {
     if (!(x > 0.0)) {
         *h = *dh = (v2d){ 0.0, 0.0 };
@@ -97,7 +89,7 @@ ROAD_INLINE void eval_pair(const RoadNums *R, double x, v2d *h, v2d *dh)
 }
 
 /* unit u's tyres from the pair h, hd at its x (track 0, track 1) */
-ROAD_INLINE void put_pair(const Vehicle *v, int u, v2d h, v2d hd, double *r, double *rd, ptrdiff_t stride)
+VMATH_INLINE void put_pair(const Vehicle *v, int u, v2d h, v2d hd, double *r, double *rd, ptrdiff_t stride)
 {
     const int k = v->tu[u].e;
     if (v->ttrack[k]) {   /* the unit's first tyre on track 1 */
@@ -111,12 +103,12 @@ ROAD_INLINE void put_pair(const Vehicle *v, int u, v2d h, v2d hd, double *r, dou
 /* put_pair for road_plain2: unit u's tyres at both times from h, hd (track
  * 0 and 1 at the first time, track 0 and 1 at the second); a pair's two
  * tyres, consecutive in ModelRoad, as one store of two at each time */
-ROAD_INLINE void put_pair2(const Vehicle *v, int u, v4d h, v4d hd, ModelRoad *a, ModelRoad *b)
+VMATH_INLINE void put_pair2(const Vehicle *v, int u, vlane h, vlane hd, ModelRoad *a, ModelRoad *b)
 {
     const int k = v->tu[u].e;
     if (v->ttrack[k]) {   /* the unit's first tyre on track 1 */
-        h = __builtin_shuffle(h, (v4l){ 1, 0, 3, 2 });
-        hd = __builtin_shuffle(hd, (v4l){ 1, 0, 3, 2 });
+        h = __builtin_shuffle(h, (vmask){ 1, 0, 3, 2 });
+        hd = __builtin_shuffle(hd, (vmask){ 1, 0, 3, 2 });
     }
     if (v->tu[u].pair) {
         v2d ha = __builtin_shufflevector(h, h, 0, 1), hb = __builtin_shufflevector(h, h, 2, 3);
@@ -131,7 +123,7 @@ ROAD_INLINE void put_pair2(const Vehicle *v, int u, v4d h, v4d hd, ModelRoad *a,
 
 /* every unit of a vehicle without footprints, both tracks at its x.  The
  * AVX2 build's three-operand instructions save a sixth of the SSE2 build's. */
-ROAD_CLONES
+VMATH_CLONES
 static void road_plain(const Model *m, double t, double *r, double *rd, ptrdiff_t stride)
 {
     const Vehicle *v = m->veh;
@@ -147,13 +139,13 @@ static void road_plain(const Model *m, double t, double *r, double *rd, ptrdiff_
 /* road_plain at two times: where both x of a unit lie on the road (the
  * rule, away from its ends) their four cubics (two tracks at each x) share
  * the vector operations, each lane computed as road_eval2 computes it */
-ROAD_CLONES
+VMATH_CLONES
 static void road_plain2(const Model *m, double ta, double tb, ModelRoad *a, ModelRoad *b)
 {
     const Vehicle *v = m->veh;
     const RoadNums R = road_nums(m->road);
     const double V = m->v, vta = V * ta, vtb = V * tb;
-    const v4d VV = { V, V, V, V };
+    const vlane VV = { V, V, V, V };
     for (int u = 0; u < v->ntunit; u++) {
         const int k = v->tu[u].e;
         const double xa = vta - v->toff[k], xb = vtb - v->toff[k];
@@ -172,14 +164,14 @@ static void road_plain2(const Model *m, double ta, double tb, ModelRoad *a, Mode
         const double *pa = R.cf + 8 * ia, *pb = R.cf + 8 * ib;
         /* lanes: track 0 and 1 at xa, track 0 and 1 at xb; each piece's
          * halves (y, b of both tracks; c2, c3) are one load each */
-        v4d la, ha, lb, hb;
+        vlane la, ha, lb, hb;
         memcpy(&la, pa, sizeof la); memcpy(&ha, pa + 4, sizeof ha);
         memcpy(&lb, pb, sizeof lb); memcpy(&hb, pb + 4, sizeof hb);
-        v4d c0 = __builtin_shuffle(la, lb, (v4l){ 0, 1, 4, 5 }), c1 = __builtin_shuffle(la, lb, (v4l){ 2, 3, 6, 7 });
-        v4d c2 = __builtin_shuffle(ha, hb, (v4l){ 0, 1, 4, 5 }), c3 = __builtin_shuffle(ha, hb, (v4l){ 2, 3, 6, 7 });
-        v4d T = { tta, tta, ttb, ttb }, T3 = T * 3.0;
-        v4d h = c0 + T * (c1 + T * (c2 + T * c3));
-        v4d hd = VV * (c1 + T * (2.0 * c2 + T3 * c3));
+        vlane c0 = __builtin_shuffle(la, lb, (vmask){ 0, 1, 4, 5 }), c1 = __builtin_shuffle(la, lb, (vmask){ 2, 3, 6, 7 });
+        vlane c2 = __builtin_shuffle(ha, hb, (vmask){ 0, 1, 4, 5 }), c3 = __builtin_shuffle(ha, hb, (vmask){ 2, 3, 6, 7 });
+        vlane T = { tta, tta, ttb, ttb }, T3 = T * 3.0;
+        vlane h = c0 + T * (c1 + T * (c2 + T * c3));
+        vlane hd = VV * (c1 + T * (2.0 * c2 + T3 * c3));
         put_pair2(v, u, h, hd, a, b);
     }
 }

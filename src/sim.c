@@ -11,7 +11,6 @@
 #include "interrupt.h"
 #include <math.h>
 #include <pthread.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,9 +18,6 @@
 #include <unistd.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
 
 #define CHUNK_ALIGN ((size_t)SIM_CHUNK_BYTES)
 #define MAX_WORK 1e9        /* samples per run */
@@ -138,64 +134,14 @@ static int progress(const SimRun *s, double t)
     return SIM_EINTR;
 }
 
-/* sim_blown (sim_run.h): four (AVX2) or two (SSE2) coordinates at a time,
- * without a branch per coordinate (callgrind: a branch per coordinate cost
- * 290 instructions a step for one paper truck, and GCC's compare of whole
- * vectors on the SSE2 baseline one scalar compare and select per element,
- * 2300 a step for four in lanes).  One compare of the magnitude (the sign
- * bit cleared) per coordinate: |a| <= SIM_BLOWUP is -SIM_BLOWUP <= a <=
- * SIM_BLOWUP, false for NaN alike, for one instruction less. */
-#define BLOWN_TAIL(y, i, n, bad) \
-    for (; (i) < (n); (i)++) if (!(fabs((y)[i]) <= SIM_BLOWUP)) (bad) |= 1 << ((i) & 3)
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(VRSH_NO_CLONES)
-#define SIM_AVX2 1
-__attribute__((target("avx2"))) static int blown_avx2(const double *y, size_t n)
-{
-    typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
-    typedef long long v4m __attribute__((vector_size(4 * sizeof(double))));
-    const v4m mag = { INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX };
-    v4m ok = ~(v4m){ 0 }, ok2 = ok;
-    size_t i = 0;
-    /* two vectors a turn, unrolled: a quarter of the loop's own instructions */
-#pragma GCC unroll 2
-    for (; i + 8 <= n; i += 8) {
-        v4d a, b;
-        memcpy(&a, y + i, sizeof a);
-        memcpy(&b, y + i + 4, sizeof b);
-        ok &= (v4m)((v4d)((v4m)a & mag) <= SIM_BLOWUP);
-        ok2 &= (v4m)((v4d)((v4m)b & mag) <= SIM_BLOWUP);
-    }
-    for (; i + 4 <= n; i += 4) {
-        v4d a;
-        memcpy(&a, y + i, sizeof a);
-        ok &= (v4m)((v4d)((v4m)a & mag) <= SIM_BLOWUP);
-    }
-    ok &= ok2;
-    int bad = 0;
-    for (int l = 0; l < 4; l++) bad |= (ok[l] == 0) << l;
-    BLOWN_TAIL(y, i, n, bad);
-    return bad;
-}
-#endif
-
+/* sim_blown (sim_run.h): off the hot paths (the RK4 loops take the same
+ * truth in their last pass: rk4_sum, lanes_rk4); the adaptive steppers'
+ * check of each accepted step.  |a| <= SIM_BLOWUP is false for a NaN too. */
 int sim_blown(const double *y, size_t n)
 {
-#ifdef SIM_AVX2
-    if (__builtin_cpu_supports("avx2")) return blown_avx2(y, n);
-#endif
-    size_t i = 0;
     int bad = 0;
-#ifdef __SSE2__
-    const __m128d mag = _mm_castsi128_pd(_mm_set1_epi64x(INT64_MAX)), hi = _mm_set1_pd(SIM_BLOWUP);
-    __m128d ok0 = _mm_cmpeq_pd(hi, hi), ok1 = ok0;     /* positions 0, 1 and 2, 3 mod 4 */
-    for (; i + 4 <= n; i += 4) {
-        __m128d a = _mm_loadu_pd(y + i), b = _mm_loadu_pd(y + i + 2);
-        ok0 = _mm_and_pd(ok0, _mm_cmple_pd(_mm_and_pd(a, mag), hi));
-        ok1 = _mm_and_pd(ok1, _mm_cmple_pd(_mm_and_pd(b, mag), hi));
-    }
-    bad = ~(_mm_movemask_pd(ok0) | _mm_movemask_pd(ok1) << 2) & 15;
-#endif
-    BLOWN_TAIL(y, i, n, bad);
+    for (size_t i = 0; i < n; i++)
+        if (!(fabs(y[i]) <= SIM_BLOWUP)) bad |= 1 << (i & 3);
     return bad;
 }
 
@@ -228,21 +174,19 @@ int sim_stepped(SimRun *s, long steps, double t, const double *y)
  * out = y + a k, and the final weighted sum.  Inlined into rk4_step_road's
  * clones (AVX2 where the CPU has it), loops unrolled by two: a call and the
  * loop's own count were a fifth of them (callgrind). */
-VMATH_INLINE vlane ld(const double *p) { vlane v; memcpy(&v, p, sizeof v); return v; }
-VMATH_INLINE void st(double *p, vlane v) { memcpy(p, &v, sizeof v); }
 
 VMATH_INLINE void rk4_stage(int N, double a, const double *restrict y, const double *restrict k,
                             double *restrict out)
 {
     int i = 0;
 #pragma GCC unroll 2
-    for (; i + VW <= N; i += VW) st(out + i, ld(y + i) + a * ld(k + i));
+    for (; i + VW <= N; i += VW) vstore(out + i, vload(y + i) + a * vload(k + i));
     for (; i < N; i++) out[i] = y[i] + a * k[i];
 }
 
 /* the weighted sum, and in the same pass sim_blown's truth on it: non-zero
  * when a coordinate of out fails |x| <= SIM_BLOWUP (past it, or NaN).  A
- * lane's flag keeps the first failing magnitude (> SIM_BLOWUP or NaN,
+ * lane's flag keeps the last failing magnitude (> SIM_BLOWUP or NaN,
  * never 0), written as sel_gt is, a compare and a blend per vector */
 VMATH_INLINE int rk4_sum(int N, double h6, const double *restrict y, const double *restrict k1,
                          const double *restrict k2, const double *restrict k3, const double *restrict k4,
@@ -253,8 +197,8 @@ VMATH_INLINE int rk4_sum(int N, double h6, const double *restrict y, const doubl
     int i = 0, any = 0;
 #pragma GCC unroll 2
     for (; i + VW <= N; i += VW) {
-        vlane o = ld(y + i) + h6 * (ld(k1 + i) + 2.0 * (ld(k2 + i) + ld(k3 + i)) + ld(k4 + i));
-        st(out + i, o);
+        vlane o = vload(y + i) + h6 * (vload(k1 + i) + 2.0 * (vload(k2 + i) + vload(k3 + i)) + vload(k4 + i));
+        vstore(out + i, o);
         vlane a = (vlane)((vbits)o & mag);
         for (int l = 0; l < VW; l++) bad[l] = a[l] <= SIM_BLOWUP ? bad[l] : a[l];
     }
@@ -317,8 +261,7 @@ int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *
             st = take_sample(s, ts, FTa, Da, ya, dya);
         }
         if (st != SIM_OK) return st;
-        s->j++;
-        s->ts = (double)s->j * s->res->out_dt;
+        (void)sim_rk4_next_sample(s);
     }
     *over = s->j > s->j1;
     return SIM_OK;

@@ -157,11 +157,11 @@ static int lane_samples(SimPool *p, Lanes *w, int l, int need, int on_grid)
 {
     Slot *sl = &w->slot[l];
     const int N = sl->s.n, nt = sl->s.ntyre;
-    int over = sl->s.j > sl->s.j1, st = SIM_OK;
+    int over = 0, st = SIM_OK;
     if (need == SIM_NEED_ANY) {  /* nothing reads it but the statistics, not in the lanes' */
         metrics_add_strided(&sl->s.met, (const double *)w->FT + l, (const double *)w->D + l, LANES);
         over = sim_rk4_took(&sl->s);
-    } else if (need) {
+    } else {
         /* a lane's values are copied out only where the sample reads them */
         double y[VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
         if (need & SIM_NEED_Y) for (int i = 0; i < N; i++) y[i] = w->y[i][l];
@@ -213,11 +213,11 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         if (!busy) return;
         lanes_rhs(&w->lm, now, w->y, w->k1, w->FT, w->D);
         /* grid: the lanes with one sample, on the grid, whose statistics are
-         * the lanes'; fast: those of them that nothing else reads, taken
-         * here (the statistics are fed below, before any lane ends);
+         * the lanes'; those of them that nothing else reads are taken here
+         * (the statistics are fed below, before any lane ends);
          * slow: the lanes whose samples lane_samples takes; over: the runs
          * past their last sample */
-        int need[LANES] = { 0 }, grid = 0, fast = 0, slow = 0, over = 0, freed = 0;
+        int need[LANES] = { 0 }, grid = 0, slow = 0, over = 0, freed = 0;
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
             if (!(busy >> l & 1)) continue;
@@ -229,7 +229,6 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
             if (when == SIM_NEED_ANY && sl->attached) {
                 grid |= 1 << l;
                 if (!sl->reads) {
-                    fast |= 1 << l;
                     over |= sim_rk4_took(&sl->s) << l;
                     continue;
                 }

@@ -322,9 +322,8 @@ TEST(blow_up_mask_lane_by_lane_at_every_coordinate)
     free_four(v, r);
 }
 
-/* sim_blown itself, at every length to 40 (the AVX2 loop's two vectors a
- * turn, its one-vector rest and the scalar tail; the SSE2 build's pairs)
- * and every position: the position mod 4's bit, or none */
+/* sim_blown itself, at every length to 40 and every position: the
+ * position mod 4's bit, or none */
 TEST(sim_blown_at_every_length_and_position)
 {
     const double B = SIM_BLOWUP, past = nextafter(SIM_BLOWUP, INFINITY);
