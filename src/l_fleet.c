@@ -325,6 +325,7 @@ static int fleet_l_run(lua_State *L)
             j->opts.speed = f->ps[p];
             j->opts.on_sample = fleet_pass_sample;
             j->opts.sample_ctx = &f->pass[i];
+            j->opts.on_sample_y = 0;
             j->res = &f->res[i];
             j->status = SIM_NOTRUN;          /* until the pool starts it */
             j->err[0] = 0;

@@ -295,6 +295,7 @@ void vrsh_sim_minima(lua_State *L, int optidx, int residx, const Vehicle *v, Sim
     axle_minima_init(u->minima, v, axles, na, block);
     o->on_sample = axle_minima_sample;
     o->sample_ctx = u->minima;
+    o->on_sample_y = 0;
 }
 
 /* after the run of a result with option 'minima': 0, or -1 when a block

@@ -8,8 +8,106 @@
  * values as one at a time, so the results are identical. */
 #include "metrics.h"
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* A run's histogram (720 KB for the paper truck) is used only over the
+ * range its forces cover, so a finished run's block is zeroed there and
+ * kept for the thread's next run, whole zero: a batch of short runs spent
+ * a sixth of a run's time on calloc's memset and its cache misses.  Each
+ * thread keeps up to HCACHE blocks (its lanes hold four runs), freed when
+ * the thread ends (the main thread's at exit). */
+enum { HCACHE = 8 };
+typedef struct HCache {
+    int n;
+    uint32_t *blk[HCACHE];
+    size_t len[HCACHE];            /* in bins */
+} HCache;
+static pthread_key_t hkey;
+static pthread_once_t honce = PTHREAD_ONCE_INIT;
+static int hkey_ok;
+
+static void hcache_free(void *p)
+{
+    HCache *c = p;
+    for (int i = 0; i < c->n; i++) free(c->blk[i]);
+    free(c);
+}
+static void hcache_exit(void)
+{
+    HCache *c = pthread_getspecific(hkey);
+    if (c) { pthread_setspecific(hkey, NULL); hcache_free(c); }
+}
+static void hkey_make(void)
+{
+    hkey_ok = pthread_key_create(&hkey, hcache_free) == 0 && atexit(hcache_exit) == 0;
+}
+static HCache *hcache(int make)
+{
+    pthread_once(&honce, hkey_make);
+    if (!hkey_ok) return NULL;
+    HCache *c = pthread_getspecific(hkey);
+    if (!c && make && (c = calloc(1, sizeof *c)) != NULL && pthread_setspecific(hkey, c) != 0) {
+        free(c);
+        c = NULL;
+    }
+    return c;
+}
+
+/* a zero histogram of len bins: the thread's smallest kept block that is
+ * long enough, or a new one */
+static uint32_t *hist_get(size_t len)
+{
+    HCache *c = hcache(0);
+    int best = -1;
+    for (int i = 0; c && i < c->n; i++)
+        if (c->len[i] >= len && (best < 0 || c->len[i] < c->len[best])) best = i;
+    if (best < 0) return calloc(len, sizeof(uint32_t));
+    uint32_t *h = c->blk[best];
+    c->n--;
+    c->blk[best] = c->blk[c->n];
+    c->len[best] = c->len[c->n];
+    return h;
+}
+
+/* bin of F/F_S in a row: what add_chan and chans_avx2 count for 0 < u <
+ * METRICS_NBINS (u = F * inv_bin_Fs is monotone in F, so every bin counted
+ * lies between those of min and max) */
+static size_t bin_of(double F, double inv)
+{
+    double u = F * inv;
+    return u > 0.0 ? (u < (double)METRICS_NBINS ? (size_t)u : METRICS_NBINS - 1) : 0;
+}
+
+/* m's histogram back to the thread's blocks, zeroed where m counted:
+ * channel c's bins from min[c]'s to max[c]'s and the spare ones (every
+ * padding channel the same way: it sees F = 0 or nothing) */
+static void hist_put(Metrics *m)
+{
+    HCache *c = hcache(1);
+    size_t len = (size_t)m->npad * METRICS_HROW;
+    if (!c || c->n == HCACHE) { free(m->hist); return; }
+    for (int ch = 0; ch < m->npad; ch++) {
+        uint32_t *row = m->hist + (size_t)ch * METRICS_HROW;
+        if (m->min[ch] <= m->max[ch]) {
+            size_t lo = bin_of(m->min[ch], m->inv_bin_Fs[ch]), hi = bin_of(m->max[ch], m->inv_bin_Fs[ch]);
+            memset(row + lo, 0, (hi - lo + 1) * sizeof row[0]);
+        }
+        memset(row + METRICS_NBINS, 0, (METRICS_HROW - METRICS_NBINS) * sizeof row[0]);
+    }
+    c->blk[c->n] = m->hist;
+    c->len[c->n++] = len;
+}
+
+int metrics_hist_kept_zero(void)
+{
+    HCache *c = hcache(0);
+    for (int i = 0; c && i < c->n; i++)
+        for (size_t b = 0; b < c->len[i]; b++)
+            if (c->blk[i][b]) return 0;
+    return 1;
+}
 
 int metrics_init(Metrics *m, const Vehicle *v)
 {
@@ -26,7 +124,7 @@ int metrics_init(Metrics *m, const Vehicle *v)
     size_t ni = (size_t)v->naxle + 1 + (size_t)nu;
     size_t bytes = nd * sizeof(double) + nn * sizeof(size_t) + ni * sizeof(int) + (size_t)nu + 1;
     if (posix_memalign(&m->mem, 64, bytes) != 0) m->mem = NULL;
-    m->hist = calloc((size_t)np * METRICS_HROW, sizeof *m->hist);
+    m->hist = hist_get((size_t)np * METRICS_HROW);
     if (!m->mem || !m->hist) { free(m->mem); free(m->hist); m->mem = NULL; m->hist = NULL; return -1; }
     memset(m->mem, 0, bytes);
     double *blk = m->mem;
@@ -64,8 +162,11 @@ int metrics_init(Metrics *m, const Vehicle *v)
 
 void metrics_free(Metrics *m)
 {
+    if (m->hist) {
+        if (m->mem) hist_put(m);
+        else free(m->hist);
+    }
     free(m->mem);
-    free(m->hist);
     m->mem = NULL;
     m->hist = NULL;
 }
@@ -147,6 +248,7 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
         memcpy(bump + k, &bu, sizeof bu);
     }
 }
+
 #endif
 
 static inline __attribute__((always_inline)) void add(Metrics *m, const double *FT, const double *D, size_t stride)
@@ -209,7 +311,8 @@ static double percentile(const Metrics *m, int c, double p)
     /* whole blocks of bins that cannot reach want are passed in one sum:
      * the counts are integers, exact in a double, so cum is the same */
     enum { BLOCK = 16 };
-    int b = 0;
+    /* the bins below min's are empty */
+    int b = m->min[c] <= m->max[c] ? (int)bin_of(m->min[c], m->inv_bin_Fs[c]) / BLOCK * BLOCK : 0;
     for (; b + BLOCK <= METRICS_NBINS; b += BLOCK) {
         uint64_t sum = 0;
         for (int k = 0; k < BLOCK; k++) sum += h[b + k];

@@ -63,6 +63,9 @@ void metrics_add(Metrics *m, const double *FT, const double *D);
 /* The same with tyre k's force at FT[k * stride] and D[k * stride] (one
  * lane of sim_pool.c's lanes, read in place) */
 void metrics_add_strided(Metrics *m, const double *FT, const double *D, size_t stride);
+/* 1 when every histogram block the calling thread keeps for its next run
+ * is zero (metrics_free zeroes only the bins a run counted; for tests) */
+int metrics_hist_kept_zero(void);
 /* The factors so far (all NaN when there are no samples): wheel[ntyre],
  * axle[naxle], susp[nsusp]. */
 void metrics_result(const Metrics *m, ForceStats *wheel, ForceStats *axle, SuspStats *susp);

@@ -39,6 +39,7 @@ void sim_options_default(SimOptions *o)
     o->unchecked_dt = 0;
     o->y0 = NULL;
     o->on_sample = NULL;
+    o->on_sample_y = 1;
     o->record_every = NAN;
     o->cover = SIM_COVER_AUTO;
     o->npoint = 0;
@@ -99,7 +100,7 @@ static int sample_rest(SimRun *s, double t, const double *FT, const double *D, c
 {
     double acc[SIM_MAXPOINT];
     const double *ddq = dy + s->n / 2;
-    if (s->o->on_sample) s->o->on_sample(s->o->sample_ctx, t, FT, D, y);
+    if (s->o->on_sample) s->o->on_sample(s->o->sample_ctx, t, FT, D, s->o->on_sample_y ? y : NULL);
     for (int p = 0; p < s->res->npoint; p++) {
         PointRow *pr = &s->pt[p];
         double a = 0.0;

@@ -68,6 +68,9 @@ typedef struct SimOptions {
      * compressions, the state), e.g. to bin forces by road position */
     void (*on_sample)(void *ctx, double t, const double *FT, const double *D, const double *y);
     void *sample_ctx;
+    /* 1 (the default): on_sample reads the state y; 0: it is given NULL for
+     * y, and a run in lanes copies no lane's state out for it */
+    int on_sample_y;
     /* progress: when not NULL, called on the running thread once the checks
      * have passed (t = 0; res holds the plan: duration, warmup, rec_bytes)
      * and then about every 1000 steps with the simulated time t; a

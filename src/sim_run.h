@@ -63,11 +63,12 @@ static inline double sim_rk4_next_t(const SimRun *s) { return (double)(s->k + 1)
 /* 1 when sim_rk4_samples has a sample to take at this t */
 static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts < s->t + s->dt - s->eps; }
 /* what sim_rk4_samples reads at this t besides FT and D: SIM_NEED_Y (the
- * state), SIM_NEED_K1 (its derivative); SIM_NEED_ANY alone when a sample is
- * due that needs neither; 0 when no sample is due.  SIM_NEED_STEP (with
+ * state), SIM_NEED_K1 (its derivative), SIM_NEED_CB (neither, but the
+ * sample callback is called); SIM_NEED_ANY alone when a sample is due that
+ * only the statistics read; 0 when no sample is due.  SIM_NEED_STEP (with
  * all the others): a sample off the grid or more than one; without it the
  * step has one sample, on the grid. */
-enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4, SIM_NEED_STEP = 8 };
+enum { SIM_NEED_ANY = 1, SIM_NEED_Y = 2, SIM_NEED_K1 = 4, SIM_NEED_STEP = 8, SIM_NEED_CB = 16 };
 /* sim_rk4_needs' timing alone: 0, SIM_NEED_ANY (one sample, on the grid)
  * or every bit (SIM_NEED_STEP) */
 static inline int sim_rk4_when(const SimRun *s)
@@ -79,15 +80,18 @@ static inline int sim_rk4_when(const SimRun *s)
      * (the same comparisons as sim_rk4_samples' loop) */
     double next = (double)(s->j + 1) * s->res->out_dt;
     if (s->ts > t + eps || (s->j + 1 <= s->j1 && next < t + s->dt - eps))
-        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1 | SIM_NEED_STEP;
+        return SIM_NEED_ANY | SIM_NEED_Y | SIM_NEED_K1 | SIM_NEED_STEP | SIM_NEED_CB;
     return SIM_NEED_ANY;
 }
 /* what one sample on the grid reads besides FT and D, the same at every
- * step of a run: take_sample reads y for the record and the sample
- * callback, k1 for the points' accelerations */
+ * step of a run: take_sample reads y for the record and for the sample
+ * callback unless it takes none (on_sample_y 0), k1 for the points'
+ * accelerations */
 static inline int sim_rk4_reads(const SimRun *s)
 {
-    return (s->o->record || s->o->on_sample ? SIM_NEED_Y : 0) | (s->res->npoint ? SIM_NEED_K1 : 0);
+    const SimOptions *o = s->o;
+    return (o->record || (o->on_sample && o->on_sample_y) ? SIM_NEED_Y : 0) | (o->on_sample ? SIM_NEED_CB : 0)
+           | (s->res->npoint ? SIM_NEED_K1 : 0);
 }
 static inline int sim_rk4_needs(const SimRun *s)
 {

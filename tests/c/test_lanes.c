@@ -377,7 +377,25 @@ static int same_result(const SimResult *a, const SimResult *b)
 
 enum { NJOB = 23 };
 
-static void mixed_jobs(SimJob *job, Vehicle **veh, Road **road, double *y0)
+/* what a sample callback saw: its calls, the sums of the first tyre's
+ * force and of the state's first coordinate, and the calls whose y was
+ * other than asked (NULL when the job said it reads none, else given) */
+typedef struct HookAcc {
+    int want_y;
+    long calls, wrong_y;
+    double sF, sy;
+} HookAcc;
+static void hook(void *ctx, double t, const double *FT, const double *D, const double *y)
+{
+    (void)t; (void)D;
+    HookAcc *a = ctx;
+    a->calls++;
+    a->sF += FT[0];
+    if ((y != NULL) != a->want_y) a->wrong_y++;
+    if (y) a->sy += y[0];
+}
+
+static void mixed_jobs(SimJob *job, Vehicle **veh, Road **road, double *y0, HookAcc *acc)
 {
     for (int i = 0; i < NJOB; i++) {
         SimJob *j = &job[i];
@@ -394,6 +412,13 @@ static void mixed_jobs(SimJob *job, Vehicle **veh, Road **road, double *y0)
         if (i == 9) j->opts.y0 = y0;
         if (i == 11) { j->road = NULL; j->opts.duration = 3.0; }
         if (i == 13) j->opts.dt = 0.5e-3;
+        /* sample callbacks, with the state and without (the lanes then copy none out) */
+        memset(&acc[i], 0, sizeof acc[i]);
+        if (i % 5 >= 3) {
+            j->opts.on_sample = hook;
+            j->opts.sample_ctx = &acc[i];
+            acc[i].want_y = j->opts.on_sample_y = i % 5 == 4;
+        }
         j->res = calloc(1, sizeof *j->res);
     }
 }
@@ -413,13 +438,14 @@ TEST(pool_gives_every_job_sim_runs_result_bit_for_bit)
     double y0[VEH_MAXSTATE] = { 0 };
     for (int i = 0; i < veh[9 % 5]->nstate; i++) y0[i] = 0.002 * (i % 3) - 0.001;
     SimJob ref[NJOB], job[NJOB];
-    mixed_jobs(ref, veh, road, y0);
+    static HookAcc acc_ref[NJOB], acc_job[NJOB];
+    mixed_jobs(ref, veh, road, y0, acc_ref);
     for (int i = 0; i < NJOB; i++) ref[i].status = sim_run(ref[i].veh, ref[i].road, &ref[i].opts, ref[i].res,
                                                            ref[i].err, sizeof ref[i].err);
     for (int i = 0; i < NJOB; i++) CHECK(ref[i].status == SIM_OK, "job %d: %s", i, ref[i].err);
     const int cfg[4][2] = { { 1, LANES }, { 2, LANES }, { 2, 1 }, { 1, 1 } };
     for (int c = 0; c < 4; c++) {
-        mixed_jobs(job, veh, road, y0);
+        mixed_jobs(job, veh, road, y0, acc_job);
         size_t order[NJOB], failed = 0;
         for (int i = 0; i < NJOB; i++) order[i] = (size_t)(NJOB - 1 - i);   /* any order */
         int st = sim_pool_run(job, order, NJOB, cfg[c][0], cfg[c][1], &failed);
@@ -427,6 +453,13 @@ TEST(pool_gives_every_job_sim_runs_result_bit_for_bit)
         for (int i = 0; i < NJOB; i++) {
             CHECK(job[i].status == SIM_OK && same_result(job[i].res, ref[i].res),
                   "workers %d lanes %d: job %d differs from sim_run (%s)", cfg[c][0], cfg[c][1], i, job[i].err);
+            const HookAcc *a = &acc_job[i], *b = &acc_ref[i];
+            CHECK(a->calls == b->calls && a->wrong_y == 0 && b->wrong_y == 0 && !memcmp(&a->sF, &b->sF, sizeof a->sF)
+                  && !memcmp(&a->sy, &b->sy, sizeof a->sy) && (i % 5 < 3 || (b->calls == (long)job[i].res->samples
+                  && b->calls > 0)),
+                  "workers %d lanes %d: job %d's sample callback: %ld calls (sim_run %ld, samples %zu), "
+                  "%ld and %ld with y other than asked", cfg[c][0], cfg[c][1], i, a->calls, b->calls,
+                  (size_t)job[i].res->samples, a->wrong_y, b->wrong_y);
             sim_result_free(job[i].res);
             free(job[i].res);
         }
@@ -449,7 +482,8 @@ TEST(pool_reports_the_lowest_failing_job)
     for (int i = 0; i < NJOB; i++) reversed[i] = (size_t)(NJOB - 1 - i);
     for (int w = 1; w <= 4; w++) {
         /* in order and reversed: 17 fails first when reversed, yet 8 is reported */
-        mixed_jobs(job, veh, road, NULL);
+        static HookAcc acc[NJOB];
+        mixed_jobs(job, veh, road, NULL, acc);
         job[17].opts.dt = 1.0;                          /* past the RK4 limit */
         job[8].opts.speed = -1.0;                       /* not a speed */
         size_t failed = 0;
@@ -474,7 +508,8 @@ TEST(pool_blow_up_in_a_lane_is_sim_runs)
     for (int k = 0; k < 3; k++) road[k] = random_road(0.02, err, sizeof err);
     for (int k = 0; k < 5; k++) if (!veh[k]) { CHECK(0, "%s", err); return; }
     SimJob job[NJOB], ref;
-    mixed_jobs(job, veh, road, NULL);
+    static HookAcc acc[NJOB];
+    mixed_jobs(job, veh, road, NULL, acc);
     for (int i = 0; i < NJOB; i++) job[i].opts.method = SIM_RK4;
     job[3].opts.dt = 0.02;                          /* unstable: the friction mode */
     job[3].opts.unchecked_dt = 1;

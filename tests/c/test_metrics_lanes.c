@@ -191,9 +191,44 @@ TEST(lanes_statistics_share_one_plan)
     vehicle_unref(w);
 }
 
+/* a finished run's histogram is kept for the next with only the bins it
+ * counted zeroed (metrics.c): every kept block must be whole zero, and a
+ * run on a kept block counts what a run on a new one does, for two
+ * channel layouts taking each other's blocks (the tandem's last channel is
+ * padding where the paper truck's is an axle) and with every kind of force */
+TEST(kept_histograms_are_zero)
+{
+    Vehicle *v[2] = { paper(0), paper(1) };
+    enum { K = 6 };
+    for (int round = 0; round < 12; round++) {
+        const Vehicle *w = v[round % 2];
+        Metrics m[K];
+        for (int i = 0; i < K; i++) {
+            CHECK(metrics_init(&m[i], w) == 0, "out of memory");
+            size_t len = (size_t)m[i].npad * METRICS_HROW, nz = 0;
+            for (size_t b = 0; b < len; b++) nz += m[i].hist[b] != 0;
+            CHECK(nz == 0, "round %d: a run's histogram starts with %zu bins not zero", round, nz);
+            /* a narrow force range now and then: few bins to zero */
+            double spread = i % 3 == 0 ? 0.01 : 1.0;
+            for (int s = 0; s < 3000; s++) {
+                double F[VEH_MAXTYRE], D[VEH_MAXLINK];
+                for (int k = 0; k < w->ntyre; k++)
+                    F[k] = spread < 1.0 ? w->tFS[k] * (1.0 + spread * urand()) : force(w->tFS[k]);
+                for (int k = 0; k < w->nsusp; k++) D[k] = 0.1 * urand();
+                metrics_add(&m[i], F, D);
+            }
+        }
+        for (int i = 0; i < K; i++) metrics_free(&m[i]);
+        CHECK(metrics_hist_kept_zero(), "round %d: a kept histogram has counts left", round);
+    }
+    vehicle_unref(v[0]);
+    vehicle_unref(v[1]);
+}
+
 int main(void)
 {
     RUN(lanes_statistics_equal_metrics_add_bit_for_bit);
     RUN(lanes_statistics_share_one_plan);
+    RUN(kept_histograms_are_zero);
     return ctest_failed != 0;
 }
