@@ -86,16 +86,17 @@ VMATH_INLINE vlane plus_minus(vlane x, vlane y)
 }
 
 /* two tyre pairs (Vehicle's VehTPair h, an element in each lane: e, e + 1,
- * e + 2, e + 3), their second Z term's values q1, w1 given: forces into FV,
- * S and R into ST.  The road is read four elements at a time (past the
- * last tyre into the padding lanes of an odd last pair, within ModelRoad) */
-VMATH_INLINE void tyre_pairs(const VehTPair *P, const double *q, const double *w, vlane q1, vlane w1,
+ * e + 2, e + 3), the values of their terms given (gather2's form: each
+ * unit's in two lanes): forces into FV, S and R into ST.  The road is read
+ * four elements at a time (past the last tyre into the padding lanes of an
+ * odd last pair, within ModelRoad) */
+VMATH_INLINE void tyre_pairs(const VehTPair *P, vlane q0, vlane w0, vlane q1, vlane w1, vlane qp, vlane wp,
                              const ModelRoad *in, int h, double *FV, double *ST)
 {
     vlane c0 = vload(P->zc[0]), c1 = vload(P->zc[1]), cp = vload(P->pc);
-    vlane z = c0 * gather2(q, P->zd[0]) + c1 * q1;
-    vlane zd = c0 * gather2(w, P->zd[0]) + c1 * w1;
-    vlane p = cp * gather2(q, P->pd), pd = cp * gather2(w, P->pd);
+    vlane z = c0 * q0 + c1 * q1;
+    vlane zd = c0 * w0 + c1 * w1;
+    vlane p = cp * qp, pd = cp * wp;
     vlane u = vload(in->r + VEH_GU * h) - plus_minus(z, p), ud = vload(in->rd + VEH_GU * h) - plus_minus(zd, pd);
     vmask on = vload(P->dS) + u > 0.0;
     vlane F = vload(P->FS) + vload(P->k) * u + vload(P->c) * ud;
@@ -136,6 +137,25 @@ VMATH_INLINE vhalf hload(const double *p)
     vhalf x;
     memcpy(&x, p, sizeof x);
     return x;
+}
+
+/* the interleaved state y = [q_0, qdot_0, q_1, qdot_1, ...]
+ * (model_rhs_road_il): four units' values of one term, q in *q and qdot in
+ * *w, from the pairs at y + i2[0 .. 3] (i2 = 2 dof): four loads of two */
+VMATH_INLINE void gather_qw(const double *y, const int *i2, vlane *q, vlane *w)
+{
+    vhalf a = hload(y + i2[0]), b = hload(y + i2[1]), c = hload(y + i2[2]), d = hload(y + i2[3]);
+    vlane ac = __builtin_shufflevector(a, c, 0, 1, 2, 3), bd = __builtin_shufflevector(b, d, 0, 1, 2, 3);
+    *q = __builtin_shuffle(ac, bd, (vmask){ 0, 4, 2, 6 });
+    *w = __builtin_shuffle(ac, bd, (vmask){ 1, 5, 3, 7 });
+}
+
+/* gather2's form from the interleaved state: two units' q and qdot, each in two lanes */
+VMATH_INLINE void gather2_qw(const double *y, const int *i2, vlane *q, vlane *w)
+{
+    vlane ab = __builtin_shufflevector(hload(y + i2[0]), hload(y + i2[1]), 0, 1, 2, 3);
+    *q = __builtin_shuffle(ab, (vmask){ 0, 0, 2, 2 });
+    *w = __builtin_shuffle(ab, (vmask){ 1, 1, 3, 3 });
 }
 
 /* d[0 .. n) = s[0 .. n) for n >= VW, a vector at a time (the last may
@@ -192,14 +212,30 @@ void model_rhs(const Model *m, double t, const double *y, double *dy, double *FT
     model_rhs_road(m, &in, y, dy, FT, D);
 }
 
+/* four DOFs' derivatives from d0 on, their accelerations a given: in the
+ * plain layout a alone (the caller copies qdot), interleaved
+ * [qdot_d0, a_0, qdot_d0+1, a_1] and [qdot_d0+2, a_2, qdot_d0+3, a_3] */
+VMATH_INLINE void put_dofs(const double *y, double *dy, int n, int d0, vlane a, int il)
+{
+    if (il) {
+        vlane y0 = vload(y + 2 * d0), y1 = vload(y + 2 * d0 + VW);
+        vstore(dy + 2 * d0, __builtin_shuffle(y0, a, (vmask){ 1, 4, 3, 5 }));
+        vstore(dy + 2 * d0 + VW, __builtin_shuffle(y1, a, (vmask){ 1, 6, 3, 7 }));
+    } else {
+        vstore(dy + n + d0, a);
+    }
+}
+
 /* The units four at a time (Vehicle's groups), a unit in each lane of a
  * vector, the arms of the force laws selected per lane: every value is
  * computed by the operations of the one-element formulas (vrsh-model(7),
  * FORCES) in one order, the order lanes.c keeps too (tests/c/test_lanes.c).
- * Padding lanes compute values that are never stored where a result is. */
-VMATH_CLONES
-void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
-                    double *restrict FT, double *restrict D)
+ * Padding lanes compute values that are never stored where a result is.
+ * il (a constant in each caller): the state and its derivative
+ * interleaved, [q_0, qdot_0, q_1, qdot_1, ...], so that a DOF's q and qdot
+ * are one load; the same operations on the same values otherwise. */
+VMATH_INLINE void rhs(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
+                      double *restrict FT, double *restrict D, const int il)
 {
     const Vehicle *v = m->veh;
     const int n = v->ndof;
@@ -215,14 +251,31 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         const int (*i)[VEH_GU] = G->zd, (*ip)[VEH_GU] = G->pd;
         vlane c0 = vload(G->zc[0]), c1 = vload(G->zc[1]), c2 = vload(G->zc[2]), c3 = vload(G->zc[3]);
         vlane cp0 = vload(G->pc[0]), cp1 = vload(G->pc[1]);
-        /* two short sums, not one chain: the lower body's terms, the upper's */
-        vlane z = (c0 * gather(q, i[0]) + c1 * gather(q, i[1])) + (c2 * gather(q, i[2]) + c3 * gather(q, i[3]));
-        vlane p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]);
-        /* the rates' gathers read their indices again: the compiler would
-         * keep all 24 in registers from the compressions' and spill them */
-        __asm__("" ::: "memory");
-        vlane zd = (c0 * gather(w, i[0]) + c1 * gather(w, i[1])) + (c2 * gather(w, i[2]) + c3 * gather(w, i[3]));
-        vlane pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
+        vlane z, p, zd, pd;
+        if (il) {
+            /* each term's q and qdot at once, the sums in the order below */
+            vlane a0, b0, a1, b1;
+            gather_qw(y, G->zq[0], &a0, &b0);
+            gather_qw(y, G->zq[1], &a1, &b1);
+            vlane z01 = c0 * a0 + c1 * a1, zd01 = c0 * b0 + c1 * b1;
+            gather_qw(y, G->zq[2], &a0, &b0);
+            gather_qw(y, G->zq[3], &a1, &b1);
+            z = z01 + (c2 * a0 + c3 * a1);
+            zd = zd01 + (c2 * b0 + c3 * b1);
+            gather_qw(y, G->pq[0], &a0, &b0);
+            gather_qw(y, G->pq[1], &a1, &b1);
+            p = cp0 * a0 + cp1 * a1;
+            pd = cp0 * b0 + cp1 * b1;
+        } else {
+            /* two short sums, not one chain: the lower body's terms, the upper's */
+            z = (c0 * gather(q, i[0]) + c1 * gather(q, i[1])) + (c2 * gather(q, i[2]) + c3 * gather(q, i[3]));
+            p = cp0 * gather(q, ip[0]) + cp1 * gather(q, ip[1]);
+            /* the rates' gathers read their indices again: the compiler would
+             * keep all 24 in registers from the compressions' and spill them */
+            __asm__("" ::: "memory");
+            zd = (c0 * gather(w, i[0]) + c1 * gather(w, i[1])) + (c2 * gather(w, i[2]) + c3 * gather(w, i[3]));
+            pd = cp0 * gather(w, ip[0]) + cp1 * gather(w, ip[1]);
+        }
         vlane da = z + p, db = z - p, dda = zd + pd, ddb = zd - pd, tha = da, thb = db;
         if (G->fric) {
             /* the friction's tanh: of a and b in one vector when only units
@@ -253,9 +306,22 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         const VehGroup *G = &v->tg[g];
         const int *e = G->e;
         vlane c0 = vload(G->zc[0]), c1 = vload(G->zc[1]), cp = vload(G->pc[0]);
-        vlane z = c0 * gather(q, G->zd[0]) + c1 * gather(q, G->zd[1]);
-        vlane zd = c0 * gather(w, G->zd[0]) + c1 * gather(w, G->zd[1]);
-        vlane p = cp * gather(q, G->pd[0]), pd = cp * gather(w, G->pd[0]);
+        vlane z, zd, p, pd;
+        if (il) {
+            vlane a0, b0, a1, b1;
+            gather_qw(y, G->zq[0], &a0, &b0);
+            gather_qw(y, G->zq[1], &a1, &b1);
+            z = c0 * a0 + c1 * a1;
+            zd = c0 * b0 + c1 * b1;
+            gather_qw(y, G->pq[0], &a0, &b0);
+            p = cp * a0;
+            pd = cp * b0;
+        } else {
+            z = c0 * gather(q, G->zd[0]) + c1 * gather(q, G->zd[1]);
+            zd = c0 * gather(w, G->zd[0]) + c1 * gather(w, G->zd[1]);
+            p = cp * gather(q, G->pd[0]);
+            pd = cp * gather(w, G->pd[0]);
+        }
         vlane ra = gather(in->r, e), rda = gather(in->rd, e);
         vlane Fa = tyre_force(G, 0, ra - (z + p), rda - (zd + pd));
         vlane Ta = Fa - vload(G->FS[0]), S = Ta, R = Ta;   /* the dynamic part, felt by the body */
@@ -268,15 +334,22 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
         }
         store_sr(ST + 2 * VEH_GU * g, S, R);
     }
-    if (v->tz1 >= 0) {
-        /* every tyre's second Z term is padding on one DOF: loaded once */
-        const vlane q1 = splat(q[v->tz1]), w1 = splat(w[v->tz1]);
-        for (int h = 0; h < v->ntpair; h++) tyre_pairs(&v->tp[h], q, w, q1, w1, in, h, FV, ST);
-    } else {
-        for (int h = 0; h < v->ntpair; h++) {
-            const VehTPair *P = &v->tp[h];
-            tyre_pairs(P, q, w, gather2(q, P->zd[1]), gather2(w, P->zd[1]), in, h, FV, ST);
+    for (int h = 0; h < v->ntpair; h++) {
+        const VehTPair *P = &v->tp[h];
+        vlane q0, w0, q1, w1, qp, wp;
+        if (il) {
+            gather2_qw(y, P->zq[0], &q0, &w0);
+            gather2_qw(y, P->pq, &qp, &wp);
+            /* every tyre's second Z term is padding on one DOF: one pair of loads */
+            if (v->tz1 >= 0) { q1 = splat(y[2 * v->tz1]); w1 = splat(y[2 * v->tz1 + 1]); }
+            else gather2_qw(y, P->zq[1], &q1, &w1);
+        } else {
+            q0 = gather2(q, P->zd[0]); w0 = gather2(w, P->zd[0]);
+            qp = gather2(q, P->pd); wp = gather2(w, P->pd);
+            if (v->tz1 >= 0) { q1 = splat(q[v->tz1]); w1 = splat(w[v->tz1]); }
+            else { q1 = gather2(q, P->zd[1]); w1 = gather2(w, P->zd[1]); }
         }
+        tyre_pairs(P, q0, w0, q1, w1, qp, wp, in, h, FV, ST);
     }
     if (FT) {
         if (v->ntpair && v->ntyre >= VW) copy_v(FT, FV, v->ntyre);
@@ -295,58 +368,92 @@ void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict 
             /* the padding terms add (0 * 0 (+ 0 * 0)), exactly +0 */
             const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
             const double (*c)[VEH_GU] = v->vdcoef[g];
-            vstore(dy + d0, vload(w + d0));
+            if (!il) vstore(dy + d0, vload(w + d0));
             vlane a = vload(c[0]) * gather_pairs(SR, s[0]) + vload(c[1]) * gather_pairs(SR, s[1]);
-            vstore(dy + n + d0, a + splat(0.0));
+            put_dofs(y, dy, n, d0, a + splat(0.0), il);
         }
         for (; g < v->npgrp; g++) {
             const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
             const double (*c)[VEH_GU] = v->vdcoef[g];
-            vstore(dy + d0, vload(w + d0));
+            if (!il) vstore(dy + d0, vload(w + d0));
             vlane a = vload(c[0]) * gather_pairs(SR, s[0]) + vload(c[1]) * gather_pairs(SR, s[1]);
             if (v->gw == 3) a = a + vload(c[2]) * gather_pairs(SR, s[2]);
             else a = a + (vload(c[2]) * gather_pairs(SR, s[2]) + vload(c[3]) * gather_pairs(SR, s[3]));
-            vstore(dy + n + d0, a);
+            put_dofs(y, dy, n, d0, a, il);
         }
         for (; g < v->ndgrp; g++) {
             const int d0 = v->vd[g], (*s)[VEH_GU] = v->vdslot[g];
             const double (*c)[VEH_GU] = v->vdcoef[g];
-            vstore(dy + d0, vload(w + d0));
+            if (!il) vstore(dy + d0, vload(w + d0));
             vlane a = vload(c[0]) * gather(SR, s[0]) + vload(c[1]) * gather(SR, s[1]);
             if (v->gw == 3) a = a + vload(c[2]) * gather(SR, s[2]);
             else a = a + (vload(c[2]) * gather(SR, s[2]) + vload(c[3]) * gather(SR, s[3]));
-            vstore(dy + n + d0, a);
+            put_dofs(y, dy, n, d0, a, il);
         }
         if (v->vd2 >= 0) {
             /* the last two DOFs, two lanes */
             const int d0 = v->vd2, (*s)[2] = v->vd2slot;
             const double (*c)[2] = v->vd2coef;
-            memcpy(dy + d0, w + d0, 2 * sizeof(double));
             vhalf a = hload(c[0]) * gather_h(SR, s[0]) + hload(c[1]) * gather_h(SR, s[1]);
             if (v->gw == 3) a = a + hload(c[2]) * gather_h(SR, s[2]);
             else a = a + (hload(c[2]) * gather_h(SR, s[2]) + hload(c[3]) * gather_h(SR, s[3]));
-            memcpy(dy + n + d0, &a, sizeof a);
+            if (il) {
+                /* [qdot_d0, a_0, qdot_d0+1, a_1] */
+                vlane yy = vload(y + 2 * d0), aa = __builtin_shufflevector(a, a, 0, 1, 0, 1);
+                vstore(dy + 2 * d0, __builtin_shuffle(yy, aa, (vmask){ 1, 4, 3, 5 }));
+            } else {
+                memcpy(dy + d0, w + d0, 2 * sizeof(double));
+                memcpy(dy + n + d0, &a, sizeof a);
+            }
         }
         return;
     }
-    for (int i = 0; i < n; i++) dy[i] = w[i];
+    /* the state's q_i, qdot_i, and the derivative's, where they are in either layout */
+    const int qs = il ? 2 : 1, wo = il ? 1 : n;
+    for (int k = 0; k < n; k++) dy[qs * k] = y[qs * k + wo];
     if (v->gw == 3) {
-        for (int i = 0; i < n; i++) {
-            const int *s = v->vpslot[i];
-            const double *c = v->gpcoef[i];
-            dy[n + i] = c[0] * SR[s[0]] + c[1] * SR[s[1]] + c[2] * SR[s[2]];
+        for (int k = 0; k < n; k++) {
+            const int *s = v->vpslot[k];
+            const double *c = v->gpcoef[k];
+            dy[qs * k + wo] = c[0] * SR[s[0]] + c[1] * SR[s[1]] + c[2] * SR[s[2]];
         }
     } else if (v->gw == 4) {
-        for (int i = 0; i < n; i++) {
-            const int *s = v->vpslot[i];
-            const double *c = v->gpcoef[i];
-            dy[n + i] = (c[0] * SR[s[0]] + c[1] * SR[s[1]]) + (c[2] * SR[s[2]] + c[3] * SR[s[3]]);
+        for (int k = 0; k < n; k++) {
+            const int *s = v->vpslot[k];
+            const double *c = v->gpcoef[k];
+            dy[qs * k + wo] = (c[0] * SR[s[0]] + c[1] * SR[s[1]]) + (c[2] * SR[s[2]] + c[3] * SR[s[3]]);
         }
     } else {
-        for (int i = 0; i < n; i++) {
+        for (int k = 0; k < n; k++) {
             double a = 0.0;
-            for (int j = v->gstart[i]; j < v->gstart[i + 1]; j++) a += v->gcoef[j] * SR[v->vslot[j]];
-            dy[n + i] = a * v->inv_mass[i];
+            for (int j = v->gstart[k]; j < v->gstart[k + 1]; j++) a += v->gcoef[j] * SR[v->vslot[j]];
+            dy[qs * k + wo] = a * v->inv_mass[k];
         }
     }
+}
+
+VMATH_CLONES
+void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
+                    double *restrict FT, double *restrict D)
+{
+    rhs(m, in, y, dy, FT, D, 0);
+}
+
+VMATH_CLONES
+void model_rhs_road_il(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
+                       double *restrict FT, double *restrict D)
+{
+    rhs(m, in, y, dy, FT, D, 1);
+}
+
+void model_interleave(const Vehicle *v, const double *y, double *yi)
+{
+    const int n = v->ndof;
+    for (int k = 0; k < n; k++) { yi[2 * k] = y[k]; yi[2 * k + 1] = y[n + k]; }
+}
+
+void model_deinterleave(const Vehicle *v, const double *yi, double *y)
+{
+    const int n = v->ndof;
+    for (int k = 0; k < n; k++) { y[k] = yi[2 * k]; y[n + k] = yi[2 * k + 1]; }
 }

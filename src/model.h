@@ -33,6 +33,15 @@ void model_road(const Model *m, double t, ModelRoad *in);
 void model_rhs_road(const Model *m, const ModelRoad *in, const double *restrict y, double *restrict dy,
                     double *restrict FT, double *restrict D);
 
+/* model_rhs_road for the state interleaved, yi = [q_0, qdot_0, q_1, qdot_1,
+ * ...], and dy in the same layout: the same values bit for bit, in fewer
+ * instructions (a DOF's q and qdot are one load), for sim.c's RK4 loop */
+void model_rhs_road_il(const Model *m, const ModelRoad *in, const double *restrict yi, double *restrict dy,
+                       double *restrict FT, double *restrict D);
+/* y = [q, qdot] of v to the interleaved layout yi and back (y and yi apart) */
+void model_interleave(const Vehicle *v, const double *y, double *yi);
+void model_deinterleave(const Vehicle *v, const double *yi, double *y);
+
 /* model_road's values written to r[k * stride] and rd[k * stride] for tyre k:
  * stride 1 is a ModelRoad's layout, LANES one lane of lanes.h's LaneRoad */
 void model_road_strided(const Model *m, double t, double *r, double *rd, ptrdiff_t stride);

@@ -214,22 +214,36 @@ VMATH_INLINE int rk4_sum(int N, double h6, const double *restrict y, const doubl
 /* one classic RK4 step of length h from y with k1 = f(t, y) given;
  * mid and end: the road at t + h/2 and t + h (the two midpoint stages share
  * one road evaluation, and the last stage's is the next step's first).
- * Non-zero when sim_blown would find a bad coordinate in out. */
-VMATH_CLONES static int rk4_step_road(SimRun *s, double h, const double *y, const double *k1,
-                                      const ModelRoad *mid, const ModelRoad *end, double *out)
+ * Non-zero when sim_blown would find a bad coordinate in out.  il: the
+ * states interleaved (model_rhs_road_il); the combinations, element by
+ * element, are the same in either layout. */
+VMATH_INLINE int rk4_step(SimRun *s, double h, const double *y, const double *k1, const ModelRoad *mid,
+                          const ModelRoad *end, double *out, const int il)
 {
     const int N = s->n;
     double yt[VEH_MAXSTATE], k2[VEH_MAXSTATE], k3[VEH_MAXSTATE], k4[VEH_MAXSTATE];
     if (N <= 0 || N > VEH_MAXSTATE) return 0;     /* never: a vehicle has 2..VEH_MAXSTATE states */
     const Model *m = &s->m;
+    void (*const f)(const Model *, const ModelRoad *, const double *restrict, double *restrict,
+                    double *restrict, double *restrict) = il ? model_rhs_road_il : model_rhs_road;
     rk4_stage(N, 0.5 * h, y, k1, yt);
-    model_rhs_road(m, mid, yt, k2, NULL, NULL);
+    f(m, mid, yt, k2, NULL, NULL);
     rk4_stage(N, 0.5 * h, y, k2, yt);
-    model_rhs_road(m, mid, yt, k3, NULL, NULL);
+    f(m, mid, yt, k3, NULL, NULL);
     rk4_stage(N, h, y, k3, yt);
-    model_rhs_road(m, end, yt, k4, NULL, NULL);
+    f(m, end, yt, k4, NULL, NULL);
     s->res->nrhs += 3;
     return rk4_sum(N, h / 6.0, y, k1, k2, k3, k4, out);
+}
+VMATH_CLONES static int rk4_step_road(SimRun *s, double h, const double *y, const double *k1,
+                                      const ModelRoad *mid, const ModelRoad *end, double *out)
+{
+    return rk4_step(s, h, y, k1, mid, end, out, 0);
+}
+VMATH_CLONES static int rk4_step_road_il(SimRun *s, double h, const double *y, const double *k1,
+                                         const ModelRoad *mid, const ModelRoad *end, double *out)
+{
+    return rk4_step(s, h, y, k1, mid, end, out, 1);
 }
 
 void sim_rk4_start(SimRun *s, double *y)
@@ -277,18 +291,25 @@ int sim_rk4_took_sample(SimRun *s, const double *y, const double *k1, const doub
     return SIM_OK;
 }
 
+/* The one-run RK4 loop.  Its states are interleaved (model_rhs_road_il:
+ * 6 % fewer instructions per right-hand side), and put back in the plain
+ * layout only for what reads them: a sample that reads y or k1, and a
+ * blow-up's message. */
 static int run_rk4(SimRun *s)
 {
     const Model *m = &s->m;
+    const Vehicle *v = m->veh;
     const double dt = s->dt;
     double ybuf[2][VEH_MAXSTATE], k1[VEH_MAXSTATE], FT[VEH_MAXTYRE], D[VEH_MAXLINK];
+    double yp[VEH_MAXSTATE], kp[VEH_MAXSTATE];  /* y and k1 in the plain layout, where read */
     double *y = ybuf[0], *yn = ybuf[1];         /* the state and the next one, swapped by a step */
     ModelRoad road[2], mid, *now = &road[0], *end = &road[1];
-    sim_rk4_start(s, y);
+    sim_rk4_start(s, yp);
+    model_interleave(v, yp, y);
     model_road(m, s->t, now);
     for (;;) {
         int st, over, need;
-        model_rhs_road(m, now, y, k1, FT, D);
+        model_rhs_road_il(m, now, y, k1, FT, D);
         s->res->nrhs++;
         /* the common step (one sample on the grid that only the statistics
          * read, or none) without sim_rk4_samples' loop */
@@ -296,17 +317,22 @@ static int run_rk4(SimRun *s)
             metrics_add(&s->met, FT, D);
             over = sim_rk4_took(s);
         } else if (!need) over = s->j > s->j1;
-        else if ((st = sim_rk4_samples(s, y, k1, FT, D, &over)) != SIM_OK) return st;
+        else {
+            if (need & SIM_NEED_Y) model_deinterleave(v, y, yp);
+            if (need & SIM_NEED_K1) model_deinterleave(v, k1, kp);
+            if ((st = sim_rk4_samples(s, yp, kp, FT, D, &over)) != SIM_OK) return st;
+        }
         if (over) break;
         /* the last stage runs at t + dt, the next step starts at (k+1) dt: the
          * same road when the two round alike (2 steps in 3 at dt = 1 ms; callgrind) */
         double t = s->t, tn = sim_rk4_next_t(s);
         model_road2(m, t + 0.5 * dt, t + dt, &mid, end);   /* both in one pass */
-        int bad = rk4_step_road(s, dt, y, k1, &mid, end, yn);   /* sim_blown's truth on yn */
+        int bad = rk4_step_road_il(s, dt, y, k1, &mid, end, yn);   /* sim_blown's truth on yn */
         double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
-        if ((st = sim_rk4_stepped(s, bad ? y : NULL)) != SIM_OK) return st;
+        if (bad) model_deinterleave(v, y, yp);
+        if ((st = sim_rk4_stepped(s, bad ? yp : NULL)) != SIM_OK) return st;
     }
     return SIM_OK;
 }

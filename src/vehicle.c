@@ -316,9 +316,9 @@ static void fill_group(VehGroup *G, const VehUnit *U, int n)
         G->fd[j] = INFINITY;
         if (j >= n) continue;
         const VehUnit *u = &U[j];
-        for (int t = 0; t < 4; t++) { G->zd[t][j] = u->zd[t]; G->zc[t][j] = u->zc[t]; }
+        for (int t = 0; t < 4; t++) { G->zd[t][j] = u->zd[t]; G->zq[t][j] = 2 * u->zd[t]; G->zc[t][j] = u->zc[t]; }
         for (int t = 0; t < 2; t++) {
-            G->pd[t][j] = u->pd[t]; G->pc[t][j] = u->pc[t];
+            G->pd[t][j] = u->pd[t]; G->pq[t][j] = 2 * u->pd[t]; G->pc[t][j] = u->pc[t];
             G->FS[t][j] = u->FS[t]; G->dS[t][j] = u->dS[t];
         }
         G->k[j] = u->k; G->c[j] = u->c; G->fr[j] = u->fr; G->inv_vmu[j] = u->inv_vmu;
@@ -377,6 +377,7 @@ static void build_tpairs(Vehicle *v)
         for (int j = 0; j < 2 && 2 * h + j < v->ntunit; j++) {
             const VehUnit *U = &v->tu[2 * h + j];
             P->zd[0][j] = U->zd[0]; P->zd[1][j] = U->zd[1]; P->pd[j] = U->pd[0];
+            P->zq[0][j] = 2 * U->zd[0]; P->zq[1][j] = 2 * U->zd[1]; P->pq[j] = 2 * U->pd[0];
             for (int s = 0; s < 2; s++) {
                 int l = 2 * j + s;
                 P->zc[0][l] = U->zc[0]; P->zc[1][l] = U->zc[1]; P->pc[l] = U->pc[0];

@@ -85,6 +85,8 @@ typedef struct VehGroup {
     double FS[2][VEH_GU], dS[2][VEH_GU];                           /* tyres */
     long long pairm[VEH_GU];            /* all bits set for a pair, 0 for a single (or padding) */
     int zd[4][VEH_GU], pd[2][VEH_GU];
+    int zq[4][VEH_GU], pq[2][VEH_GU];   /* 2 zd, 2 pd: where a DOF's (q, qdot) pair starts in the
+                                         * interleaved state of model_rhs_road_il */
     int e[VEH_GU];                      /* first element (tyres: where the road is read) */
     int fric, pair, allpair;            /* some unit has friction; some is a pair; all are */
     int fric01;                         /* the units with friction are among units 0 and 1 */
@@ -97,6 +99,7 @@ typedef struct VehTPair {
     double zc[2][VEH_GU], pc[VEH_GU];
     double k[VEH_GU], c[VEH_GU], FS[VEH_GU], dS[VEH_GU];
     int zd[2][2], pd[2];                /* the two units' terms */
+    int zq[2][2], pq[2];                /* 2 zd, 2 pd (VehGroup's zq) */
 } VehTPair;
 
 typedef struct Vehicle {

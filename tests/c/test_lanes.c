@@ -273,6 +273,56 @@ TEST(single_links_and_tyres_in_lanes_equal_one_run_bit_for_bit)
     free_four(v, r);
 }
 
+/* model_rhs_road_il (sim.c's one-run loop) against model_rhs_road: the
+ * same derivative, tyre forces and compressions to the bit, for random
+ * states (tyres off the road and links past their stops among them) of
+ * every layout the builders make: pairs of pairs and tyre groups, single
+ * links and tyres, the padded and the general gather, fewer than four DOFs
+ * (no DOF groups), footprints; interleave and back is the identity */
+TEST(interleaved_rhs_equals_plain_bit_for_bit)
+{
+    char err[300];
+    Road *road = random_road(0.05, err, sizeof err);
+    CHECK(road, "%s", err);
+    int checked = 0, bad = 0, ngrp = 0, nogrp = 0, ntg = 0;
+    for (int k = 0; k < 17 && !bad; k++) {
+        Vehicle *v = k < 5 ? paper(k, err, sizeof err) : k < 9 ? paper_singles(k - 5, err, sizeof err)
+                   : beam(3 + (k - 9) / 2, (k - 9) % 2, err, sizeof err);
+        CHECK(v, "vehicle %d: %s", k, err);
+        if (!v) continue;
+        ngrp += v->ndgrp > 0;
+        nogrp += v->ndgrp == 0;
+        ntg += v->ntgrp > 0;
+        Model m;
+        model_init(&m, v, k % 3 ? road : NULL, 12.0 + k);
+        for (int trial = 0; trial < 200 && !bad; trial++) {
+            ModelRoad in;
+            model_road(&m, 0.37 * trial, &in);
+            double y[VEH_MAXSTATE], yi[VEH_MAXSTATE], yb[VEH_MAXSTATE], dy[VEH_MAXSTATE], dyi[VEH_MAXSTATE];
+            double dyb[VEH_MAXSTATE], FT[VEH_MAXTYRE], FTi[VEH_MAXTYRE], D[VEH_MAXLINK], Di[VEH_MAXLINK];
+            double amp = trial % 4 == 0 ? 0.2 : 0.02;
+            for (int i = 0; i < v->nstate; i++) y[i] = amp * (2.0 * urand() - 1.0) * (i >= v->ndof ? 30.0 : 1.0);
+            model_interleave(v, y, yi);
+            model_deinterleave(v, yi, yb);
+            const int out = trial % 2;   /* with FT and D, and without */
+            model_rhs_road(&m, &in, y, dy, out ? FT : NULL, out ? D : NULL);
+            model_rhs_road_il(&m, &in, yi, dyi, out ? FTi : NULL, out ? Di : NULL);
+            model_deinterleave(v, dyi, dyb);
+            bad = memcmp(y, yb, (size_t)v->nstate * sizeof y[0]) != 0;
+            CHECK(!bad, "vehicle %d: interleave and back changes the state", k);
+            bad = memcmp(dy, dyb, (size_t)v->nstate * sizeof dy[0]) != 0
+                  || (out && (memcmp(FT, FTi, (size_t)v->ntyre * sizeof FT[0])
+                              || memcmp(D, Di, (size_t)v->nsusp * sizeof D[0])));
+            CHECK(!bad, "vehicle %d (%d DOFs), trial %d: the interleaved right-hand side differs", k, v->ndof, trial);
+            checked++;
+        }
+        vehicle_unref(v);
+    }
+    CHECK(checked == 17 * 200 && ngrp > 0 && nogrp > 0 && ntg > 0,
+          "%d states; layouts with DOF groups %d, without %d, with tyre groups %d", checked, ngrp, nogrp, ntg);
+    road_free(road);
+}
+
 /* lanes_rk4's blow-up mask, lane by lane and coordinate by coordinate: with
  * h = 0 the new state is the old one to the bit (y + 0 x), so a coordinate
  * of one lane can be put at the limit (SIM_BLOWUP itself is within), just
@@ -567,5 +617,6 @@ int main(void)
     RUN(pool_reports_the_lowest_failing_job);
     RUN(pool_blow_up_in_a_lane_is_sim_runs);
     RUN(friction_tanh_within_its_bound);
+    RUN(interleaved_rhs_equals_plain_bit_for_bit);
     return ctest_failed != 0;
 }
