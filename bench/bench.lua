@@ -457,6 +457,14 @@ if got.old then
   end
   against("one run, record off, each run beside the old code (2500 / 1759)", got.one_ratio, 2500 / 1759)
   against("batch of 200, 1 worker, each run beside the old code (5000 / 1759)", got.batch_ratio, 5000 / 1759)
+  -- the finest of the three: the run and the old code's loop alternating
+  -- in one process (bench_core's BENCH_CORE_ONLY=targets: 20 pairs of a
+  -- one run and 10 s of the old loop; 3 batches with 2 s of the old loop
+  -- after each job), sums of CPU time; repeated, the ratios stay within 2 %
+  local out = sh("BENCH_CORE_ONLY=targets build/bench/bench_core 2>/dev/null")
+  local one_alt, batch_alt = tonumber(out:match("one_ratio%s+(%S+)")), tonumber(out:match("batch_ratio%s+(%S+)"))
+  against("one run, record off, alternating with the old code in one process (2500 / 1759)", one_alt, 2500 / 1759)
+  against("batch of 200, 1 worker, alternating with the old code in one process (5000 / 1759)", batch_alt, 5000 / 1759)
   local function ratio(what, have, want)
     if not have then return end
     row("T targets", what, fmt("%.2f: %s", have, have >= want and "met" or "not met"))

@@ -19,6 +19,7 @@
 #include "paper_rhs.h"
 #include "road.h"
 #include "sim.h"
+#include "sim_pool.h"
 #include "stability.h"
 #include "truck.h"
 #include "vehicle.h"
@@ -136,6 +137,115 @@ static double rk4_lanes(const Model *m, double seconds)
     return cpu;
 }
 
+/* a road of class cls, length m, seed: road.iso8608's defaults otherwise */
+static Road *iso_road(const char *cls, double length, unsigned long seed, char *err, size_t errlen)
+{
+    IsoSpec spec;
+    iso8608_defaults(&spec);
+    snprintf(spec.cls, sizeof spec.cls, "%s", cls);
+    spec.Gd0 = iso8608_class_Gd0(cls);
+    spec.length = length;
+    spec.seed = seed;
+    return iso8608_generate(&spec, err, errlen);
+}
+
+/* BENCH_CORE_ONLY=targets: issue 18's one-run and batch targets against the
+ * old code's RK4 loop, the two alternating in this one process, so that a
+ * change of the machine's speed (the VM's changes by half within seconds)
+ * meets both alike; sums of CPU time over the pairs.  One run: the bench's
+ * (paper truck, class C, 1000 m, 72 km/h, record off) by sim_run, which is
+ * simulate() without Lua, against 10 s of the old loop, 20 pairs; the
+ * batch: bench.lua's 200 runs (5 classes x 4 seeds x 30..120 km/h, 500 m)
+ * on one worker in lanes, 3 times, with 2 s of the old loop run on the
+ * worker's thread as each job ends (the pool's on_done), its CPU time
+ * taken out of the batch's. */
+typedef struct OldBeside { const Paper *old; double cpu, sim; } OldBeside;
+static double thread_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+static void old_beside(void *ctx, size_t job)
+{
+    (void)job;
+    OldBeside *b = ctx;
+    double t0 = thread_now();
+    (void)rk4_paper(b->old, 2.0);
+    b->cpu += thread_now() - t0;
+    b->sim += 2.0;
+}
+
+static int targets(const Vehicle *veh, const Paper *old)
+{
+    char err[256];
+    Road *r = iso_road("C", 1000, 1, err, sizeof err);
+    if (!r) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
+    double one_sim = 0.0, one_cpu = 0.0, old_sim = 0.0, old_cpu = 0.0;
+    for (int pair = 0; pair < 20; pair++) {
+        SimOptions o;
+        sim_options_default(&o);
+        o.speed = 20.0;
+        o.record = 0;
+        SimResult res;
+        double t0 = now();
+        int st = sim_run(veh, r, &o, &res, err, sizeof err);
+        one_cpu += now() - t0;
+        if (st != SIM_OK) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
+        one_sim += res.duration;
+        sim_result_free(&res);
+        old_cpu += rk4_paper(old, 10.0);
+        old_sim += 10.0;
+    }
+    printf("one_x_realtime %.0f\nold_x_realtime %.0f\none_ratio %.4f\n", one_sim / one_cpu, old_sim / old_cpu,
+           (one_sim / one_cpu) / (old_sim / old_cpu));
+    road_free(r);
+    enum { NJ = 200 };
+    static SimJob jobs[NJ];
+    Road *roads[20];
+    const char *cls[5] = { "A", "B", "C", "D", "E" };
+    int nr = 0;
+    for (int c = 0; c < 5; c++)
+        for (int seed = 1; seed <= 4; seed++)
+            if (!(roads[nr++] = iso_road(cls[c], 500, (unsigned long)seed, err, sizeof err))) {
+                fprintf(stderr, "bench_core: %s\n", err);
+                return 1;
+            }
+    double b_sim = 0.0, b_cpu = 0.0;
+    OldBeside ob = { old, 0.0, 0.0 };
+    for (int pair = 0; pair < 3; pair++) {
+        for (int j = 0; j < NJ; j++) {
+            SimJob *J = &jobs[j];
+            memset(J, 0, sizeof *J);
+            J->veh = veh;
+            J->road = roads[j / 10];
+            sim_options_default(&J->opts);
+            J->opts.speed = (30.0 + 10.0 * (j % 10)) / 3.6;
+            J->opts.record = 0;
+            J->res = calloc(1, sizeof *J->res);
+            if (!J->res) return 1;
+        }
+        size_t done = 0;
+        double t0 = now(), ob0 = ob.cpu;
+        SimPool *pool = sim_pool_start(jobs, NULL, NJ, 1, LANES, old_beside, &ob);
+        if (!pool) { fprintf(stderr, "bench_core: out of memory\n"); return 1; }
+        while (!sim_pool_wait(pool, 1.0, &done)) {}
+        size_t failed = 0;
+        int st = sim_pool_finish(pool, &failed);
+        b_cpu += now() - t0 - (ob.cpu - ob0);
+        if (st != 0) { fprintf(stderr, "bench_core: batch job %zu: %s\n", failed, jobs[failed].err); return 1; }
+        for (int j = 0; j < NJ; j++) {
+            b_sim += jobs[j].res->duration;
+            sim_result_free(jobs[j].res);
+            free(jobs[j].res);
+        }
+    }
+    printf("batch_x_realtime %.0f\nbatch_old_x_realtime %.0f\nbatch_ratio %.4f\n", b_sim / b_cpu, ob.sim / ob.cpu,
+           (b_sim / b_cpu) / (ob.sim / ob.cpu));
+    for (int k = 0; k < nr; k++) road_free(roads[k]);
+    return 0;
+}
+
 int main(void)
 {
     char err[256];
@@ -159,6 +269,12 @@ int main(void)
     /* BENCH_CORE_ONLY=old: the old code's RK4 loop alone, best of three
      * short runs (bench.lua measures it beside each figure it scales) */
     const char *only = getenv("BENCH_CORE_ONLY");
+    if (only && strcmp(only, "targets") == 0) {
+        int st = targets(veh, &old);
+        road_free(r);
+        vehicle_unref(veh);
+        return st;
+    }
     if (only && strcmp(only, "old") == 0) {
         double best = 0.0, sim = 20.0;
         for (int rep = 0; rep < 3; rep++) best = fmax(best, sim / rk4_paper(&old, sim));
