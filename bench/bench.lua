@@ -290,9 +290,24 @@ if want(4) then
   end
   row("4 batch", "the runs", "5 classes x 10 speeds 30..120 km/h x 4 seeds, 500 m, record off")
   local paper, paper2, ratio = batch("paper truck", T)
-  local six = batch("tractor6", truck.new("tractor6"))
+  local T6 = truck.new("tractor6")
+  local six = batch("tractor6", T6)
   got.batch, got.batch2, got.six, got.batch_ratio = paper, paper2, six / paper, ratio
   row("4 batch", "tractor6 / paper truck, x real time per core with lanes", fmt("%.2f", six / paper))
+  -- the same with the two vehicles' batches alternating (3 pairs, lanes, 1
+  -- worker, sums of CPU time): the two figures above are minutes apart,
+  -- and the VM's speed changes within seconds
+  local jp, js = jobs_for(T), jobs_for(T6)
+  local cpu, sim = { 0, 0 }, { 0, 0 }
+  for i = 1, 3 do
+    for _, k in ipairs(i % 2 == 1 and { 1, 2 } or { 2, 1 }) do
+      local _, c, r = timeit(1, function() return simulate_batch(k == 1 and jp or js, { workers = 1, quiet = true }) end)
+      cpu[k] = cpu[k] + c
+      for j = 1, #r do sim[k] = sim[k] + r[j].duration end
+    end
+  end
+  got.six_alt = (sim[2] / cpu[2]) / (sim[1] / cpu[1])
+  row("4 batch", "tractor6 / paper truck, per core with lanes, the batches alternating (3 pairs)", fmt("%.2f", got.six_alt))
 end
 
 ---------------------------------------------------------------------------
@@ -473,6 +488,7 @@ if got.old then
     ratio(fmt("batch on %d workers >= 1.9x of 1 worker", NCORES), got.batch2 / got.batch, 1.9)
   end
   ratio("tractor6 per core >= 0.8x the paper truck's", got.six, 0.8)
+  ratio("tractor6 per core >= 0.8x the paper truck's, the batches alternating", got.six_alt, 0.8)
   if got.paper then
     -- a time: the target is met when the scaled time is not exceeded
     local want = 8 / f
