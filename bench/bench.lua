@@ -308,6 +308,24 @@ if want(4) then
   end
   got.six_alt = (sim[2] / cpu[2]) / (sim[1] / cpu[1])
   row("4 batch", "tractor6 / paper truck, per core with lanes, the batches alternating (3 pairs)", fmt("%.2f", got.six_alt))
+  -- what this machine gives two processes that share nothing: two copies of
+  -- the old code's loop at once, each against one alone (3 rounds, sums);
+  -- the workers' speed-up can reach twice that at most
+  if NCORES >= 2 then
+    local one, two = 0, 0
+    local cmd = "BENCH_CORE_ONLY=old1 build/bench/bench_core 2>/dev/null"
+    for _ = 1, 3 do
+      one = one + (tonumber(sh(cmd):match("paper_rk4_x_realtime%s+(%S+)")) or 0)
+      for x in sh("(" .. cmd .. " & " .. cmd .. "; wait)"):gmatch("paper_rk4_x_realtime%s+(%S+)") do
+        two = two + tonumber(x) / 2
+      end
+    end
+    if one > 0 and two > 0 then
+      got.pair = two / one
+      row("4 batch", "the machine: two processes at once, each against one alone (the old code's loop)",
+        fmt("%.2f (2 cores give at most %.2fx one)", got.pair, 2 * got.pair))
+    end
+  end
 end
 
 ---------------------------------------------------------------------------
@@ -486,6 +504,10 @@ if got.old then
   end
   if got.batch and got.batch2 then
     ratio(fmt("batch on %d workers >= 1.9x of 1 worker", NCORES), got.batch2 / got.batch, 1.9)
+    if got.pair then
+      row("T targets", "  the same against what two processes that share nothing get here",
+        fmt("%.2f of %.2f", got.batch2 / got.batch, 2 * got.pair))
+    end
   end
   ratio("tractor6 per core >= 0.8x the paper truck's", got.six, 0.8)
   ratio("tractor6 per core >= 0.8x the paper truck's, the batches alternating", got.six_alt, 0.8)

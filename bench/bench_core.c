@@ -225,15 +225,16 @@ static int targets(const Vehicle *veh, const Paper *old)
             J->res = calloc(1, sizeof *J->res);
             if (!J->res) return 1;
         }
-        size_t done = 0;
         double t0 = now(), ob0 = ob.cpu;
         SimPool *pool = sim_pool_start(jobs, NULL, NJ, 1, LANES, old_beside, &ob);
         if (!pool) { fprintf(stderr, "bench_core: out of memory\n"); return 1; }
-        while (!sim_pool_wait(pool, 1.0, &done)) {}
         size_t failed = 0;
-        int st = sim_pool_finish(pool, &failed);
+        int st = sim_pool_finish(pool, &failed);   /* joins the worker */
         b_cpu += now() - t0 - (ob.cpu - ob0);
-        if (st != 0) { fprintf(stderr, "bench_core: batch job %zu: %s\n", failed, jobs[failed].err); return 1; }
+        if (st != 0) {
+            fprintf(stderr, "bench_core: batch job %zu: %s\n", failed, failed < NJ ? jobs[failed].err : "stopped");
+            return 1;
+        }
         for (int j = 0; j < NJ; j++) {
             b_sim += jobs[j].res->duration;
             sim_result_free(jobs[j].res);
@@ -274,6 +275,15 @@ int main(void)
         road_free(r);
         vehicle_unref(veh);
         return st;
+    }
+    /* BENCH_CORE_ONLY=old1: one loop of the old code over 1000 s (about a
+     * second): two of them at once against one alone are what this machine
+     * gives two independent processes on two cores */
+    if (only && strcmp(only, "old1") == 0) {
+        printf("paper_rk4_x_realtime %.0f\n", 1000.0 / rk4_paper(&old, 1000.0));
+        road_free(r);
+        vehicle_unref(veh);
+        return 0;
     }
     if (only && strcmp(only, "old") == 0) {
         double best = 0.0, sim = 20.0;

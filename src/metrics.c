@@ -55,14 +55,15 @@ static HCache *hcache(int make)
     return c;
 }
 
-/* a zero histogram of len bins: the thread's smallest kept block that is
- * long enough, or a new one */
-static uint32_t *hist_get(size_t len)
+/* a zero histogram of at least len bins (its length in *have): the
+ * thread's smallest kept block that is long enough, or a new one */
+static uint32_t *hist_get(size_t len, size_t *have)
 {
     HCache *c = hcache(0);
     int best = -1;
     for (int i = 0; c && i < c->n; i++)
         if (c->len[i] >= len && (best < 0 || c->len[i] < c->len[best])) best = i;
+    *have = best < 0 ? len : c->len[best];
     if (best < 0) return calloc(len, sizeof(uint32_t));
     uint32_t *h = c->blk[best];
     c->n--;
@@ -71,9 +72,10 @@ static uint32_t *hist_get(size_t len)
     return h;
 }
 
-/* bin of F/F_S in a row: what add_chan and chans_avx2 count for 0 < u <
- * METRICS_NBINS (u = F * inv_bin_Fs is monotone in F, so every bin counted
- * lies between those of min and max) */
+/* bin of F/F_S in a row: what add_chan, chans_avx2 and metrics_lanes.c's
+ * chan count for 0 < u < METRICS_NBINS (u = F * inv_bin_Fs is monotone in
+ * F, so every bin counted lies between those of min and max; the lanes'
+ * min and max reach m when the run is detached, before it is freed) */
 static size_t bin_of(double F, double inv)
 {
     double u = F * inv;
@@ -86,7 +88,6 @@ static size_t bin_of(double F, double inv)
 static void hist_put(Metrics *m)
 {
     HCache *c = hcache(1);
-    size_t len = (size_t)m->npad * METRICS_HROW;
     if (!c || c->n == HCACHE) { free(m->hist); return; }
     for (int ch = 0; ch < m->npad; ch++) {
         uint32_t *row = m->hist + (size_t)ch * METRICS_HROW;
@@ -97,7 +98,7 @@ static void hist_put(Metrics *m)
         memset(row + METRICS_NBINS, 0, (METRICS_HROW - METRICS_NBINS) * sizeof row[0]);
     }
     c->blk[c->n] = m->hist;
-    c->len[c->n++] = len;
+    c->len[c->n++] = m->hlen;
 }
 
 int metrics_hist_kept_zero(void)
@@ -124,7 +125,7 @@ int metrics_init(Metrics *m, const Vehicle *v)
     size_t ni = (size_t)v->naxle + 1 + (size_t)nu;
     size_t bytes = nd * sizeof(double) + nn * sizeof(size_t) + ni * sizeof(int) + (size_t)nu + 1;
     if (posix_memalign(&m->mem, 64, bytes) != 0) m->mem = NULL;
-    m->hist = hist_get((size_t)np * METRICS_HROW);
+    m->hist = hist_get((size_t)np * METRICS_HROW, &m->hlen);
     if (!m->mem || !m->hist) { free(m->mem); free(m->hist); m->mem = NULL; m->hist = NULL; return -1; }
     memset(m->mem, 0, bytes);
     double *blk = m->mem;
@@ -248,7 +249,6 @@ __attribute__((target("avx2"))) static void chans_avx2(Metrics *m, const double 
         memcpy(bump + k, &bu, sizeof bu);
     }
 }
-
 #endif
 
 static inline __attribute__((always_inline)) void add(Metrics *m, const double *FT, const double *D, size_t stride)

@@ -52,6 +52,7 @@ typedef struct Metrics {
     int *ax0, *axt;                 /* axle a: tyre units axt[ax0[a]..ax0[a+1]) in unit order, */
     unsigned char *axpair;          /* each its first tyre and whether it is a pair */
     uint32_t *hist;                 /* npad rows of METRICS_HROW */
+    size_t hlen;                    /* hist's length in bins (a kept block may be longer) */
     void *mem;
 } Metrics;
 

@@ -172,9 +172,10 @@ int sim_stepped(SimRun *s, long steps, double t, const double *y)
 
 /* RK4's combinations, element by element, four at a time in a vector (the
  * same operation on each element as one at a time, so the same values):
- * out = y + a k, and the final weighted sum.  Inlined into rk4_step_road's
- * clones (AVX2 where the CPU has it), loops unrolled by two: a call and the
- * loop's own count were a fifth of them (callgrind). */
+ * out = y + a k, and the final weighted sum.  Inlined into rk4_step's
+ * clones, rk4_step_road and rk4_step_road_il (AVX2 where the CPU has it),
+ * loops unrolled by two: a call and the loop's own count were a fifth of
+ * them (callgrind). */
 
 VMATH_INLINE void rk4_stage(int N, double a, const double *restrict y, const double *restrict k,
                             double *restrict out)

@@ -63,8 +63,8 @@ static inline double sim_rk4_next_t(const SimRun *s) { return (double)(s->k + 1)
 /* 1 when sim_rk4_samples has a sample to take at this t */
 static inline int sim_rk4_due(const SimRun *s) { return s->j <= s->j1 && s->ts < s->t + s->dt - s->eps; }
 /* what sim_rk4_samples reads at this t besides FT and D: SIM_NEED_Y (the
- * state), SIM_NEED_K1 (its derivative), SIM_NEED_CB (neither, but the
- * sample callback is called); SIM_NEED_ANY alone when a sample is due that
+ * state), SIM_NEED_K1 (its derivative), SIM_NEED_CB (the sample callback
+ * is called, with the state or not); SIM_NEED_ANY alone when a sample is due that
  * only the statistics read; 0 when no sample is due.  SIM_NEED_STEP (with
  * all the others): a sample off the grid or more than one; without it the
  * step has one sample, on the grid. */

@@ -50,7 +50,8 @@ struct SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx);
 void vrsh_sim_account(lua_State *L, const struct SimResult *res);
 /* option 'minima' of the option table at optidx for the result at residx
  * of a run of v (after vrsh_sim_options and vrsh_sim_newresult: it sets o's on_sample
- * hook); after the run vrsh_sim_minima_failed is -1 when it ran out of memory */
+ * hook, which reads no state: on_sample_y 0); after the run
+ * vrsh_sim_minima_failed is -1 when it ran out of memory */
 void vrsh_sim_minima(lua_State *L, int optidx, int residx, const struct Vehicle *v, struct SimOptions *o,
                      const char *fname);
 int vrsh_sim_minima_failed(const struct SimResult *res);

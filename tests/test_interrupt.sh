@@ -233,7 +233,9 @@ fi
 
 # 5. an interrupted res:csv leaves the whole file or none
 say 'big = simulate(t, r, {speed = 72}); target = os.getenv("HOME") .. "/run.csv"'
-say 'print("csv-start"); for i = 1, 1e9 do big:csv(target) end'
+# (one whole write first: on a slow build the signal may come before the
+# loop's first write ends, and then there is rightly no file at all)
+say 'big:csv(target); print("csv-start"); for i = 1, 1e9 do big:csv(target) end'
 if interrupt "interrupt: res:csv in a loop" csv-start; then
     say 'f = io.open(target); n = 0; for _ in f:lines() do n = n + 1 end; f:close(); print("after-csv", n == big.recorded + 1)'
     left=$(ls -A "$tmp" | grep -c 'run\.csv.' )

@@ -143,6 +143,9 @@ static void lanes_against_metrics_add(const Vehicle *v, int steps)
         metrics_free(&ref[l]);
     }
     CHECK(runs >= 8, "only %d runs compared", runs);
+    /* the runs' histograms, kept for the next, are zero again: the lanes'
+     * extremes reached each run at its detach */
+    CHECK(metrics_hist_kept_zero(), "a kept histogram has counts left after the lanes");
     metrics_lanes_free(&ml);
 }
 
