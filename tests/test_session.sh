@@ -289,13 +289,17 @@ if grep -qx 'function cube(x)' "$tmp/history" && grep -q '^#[0-9]' "$tmp/history
     pass "the history file keeps the chunk as one entry (after a time stamp)"
 else fail "the history file keeps the chunk as one entry" "$(tail -n 6 "$tmp/history")"; fi
 
-# a single simulate that runs longer than 2 s shows its progress
+# a single simulate that runs longer than 2 s shows its progress: D
+# simulated seconds take about 5 s of wall time on this build and machine
+# (a fixed duration ran under 2 s once the one-run loop got faster)
 if [ -z "${SKIP_SLOW:-}" ]; then
-    type_line 'long = simulate(truck.new(), nil, {speed = 72, duration = 4000, record = false})'
-    check "a long simulate() shows a progress bar" 'simulate \(s\) \[[#.]+\] +[0-9]+/4000' 12
+    type_line 'do local c = os.clock(); simulate(truck.new(), nil, {speed = 72, duration = 100, record = false}); D = math.max(1000, math.floor(500 / (os.clock() - c))) end'
     wait_prompt
-    type_line 'long.duration'
-    check "the run completes after its bar" '^4000\.0$' 120   # the 4000 s run takes most of a minute under ASan on a slow machine
+    type_line 'long = simulate(truck.new(), nil, {speed = 72, duration = D, record = false})'
+    check "a long simulate() shows a progress bar" 'simulate \(s\) \[[#.]+\] +[0-9]+/[0-9]+' 12
+    wait_prompt
+    type_line 'print("long-done", long.duration == D)'
+    check "the run completes after its bar" '^long-done +true$' 60
 fi
 
 # a sweep's progress bar stays as it was when Ctrl-C stops it, and the one
