@@ -212,6 +212,7 @@ type_line 'for i = 1, 2 do'
 wait_for '^>> $'
 sleep 1.1                                   # keep the Ctrl-Cs more than a second apart
 keys C-c
+wait_prompt                                 # keys typed before the fresh prompt may be dropped with the chunk
 type_line '999 + 1'
 check "Ctrl-C drops a chunk being continued" '^1000$'
 
@@ -220,6 +221,7 @@ sleep 1.1
 keys C-r; keys -l '999'
 wait_for "reverse-i-search" || fail "Ctrl-R searches" "no search prompt"
 keys C-c
+wait_prompt
 type_line '4444 + 1'
 check "Ctrl-C in a reverse search gives a clean prompt" '^> 4444 \+ 1$'
 check "the line after the search runs" '^4445$'
@@ -230,6 +232,7 @@ type_line 'function unfinished()'
 wait_for '^>> $'
 keys C-d
 check "Ctrl-D at '>>' shows what the chunk lacks" "^stdin:1: 'end' expected near <eof>$"
+wait_prompt
 type_line '5555 + 1'
 check "the session goes on after Ctrl-D at '>>'" '^5556$'
 
