@@ -236,6 +236,12 @@ function pending.wait(p)
   if p.list then return p.result[2] end
   return p.result[2][1]
 end
+-- a pending plot dropped unwaited (or left when the state closes) is still
+-- drawn and leaves no temporary behind; made after gnuplot's pipes, it is
+-- finalized before them
+pending.__gc = function(p)
+  if not p.result then pcall(pending.wait, p) end
+end
 
 -- common decorations: title, labels, ranges, log axes, key, grid
 local function decorations(fname, o)

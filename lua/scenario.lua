@@ -206,9 +206,9 @@ function M.plot(cfg, name, o)
   po.wait = false
   local ok, job = pcall(plot.curves, po)
   local d = { job = ok and job or nil, err = not ok and job or nil, cfg = cfg, name = name, files = files }
-  -- a scenario that fails before scenario.wait still gets its plots, and no
-  -- temporaries: when the state closes this guard (made after gnuplot's
-  -- pipes, so finalized before them) finishes the plot
+  -- a scenario that fails before scenario.wait still gets its plots, no
+  -- temporaries, and its failures said: when the state closes this guard
+  -- (made after the pending plot, so finalized before it) finishes the plot
   d.guard = setmetatable({}, { __gc = function() finish(d) end })
   drawing[#drawing + 1] = d
   return ok

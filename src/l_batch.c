@@ -81,7 +81,8 @@ static int jobs_gc(lua_State *L)
 static int exchange(JobArray *a, size_t n, int rank, int size, int st, size_t *failed, int cb_failed)
 {
     int local_intr = st == BATCH_EINTR || cb_failed || (st == SIM_EINTR);
-    /* pack: [job index, status, message (256), result length, result] for each own job */
+    /* pack: [job index, status, message (256), result length, result,
+     * minima length, minima (option 'minima')] for each own job */
     size_t cap = 0, len = 0;
     char *buf = NULL;
     int oom = 0;
@@ -90,7 +91,8 @@ static int exchange(JobArray *a, size_t n, int rank, int size, int st, size_t *f
         size_t rl = 0;
         void *r = j->status == SIM_OK ? sim_result_pack(j->res, &rl) : NULL;
         if (j->status == SIM_OK && !r) { oom = 1; break; }
-        size_t need = len + 2 * sizeof(long long) + sizeof j->err + sizeof(long long) + rl;
+        size_t ml = j->status == SIM_OK ? vrsh_sim_minima_pack(j->res, NULL) : 0;
+        size_t need = len + 2 * sizeof(long long) + sizeof j->err + 2 * sizeof(long long) + rl + ml;
         if (need > cap) {
             size_t nc = cap ? 2 * cap : 1 << 16;
             while (nc < need) nc *= 2;
@@ -106,6 +108,10 @@ static int exchange(JobArray *a, size_t n, int rank, int size, int st, size_t *f
         if (rl) memcpy(buf + len, r, rl);
         len += rl;
         free(r);
+        long long mll = (long long)ml;
+        memcpy(buf + len, &mll, sizeof mll); len += sizeof mll;
+        if (ml) vrsh_sim_minima_pack(j->res, buf + len);
+        len += ml;
     }
     long flags = cluster_max((long)(local_intr ? 1 : 0) | (oom ? 2 : 0));
     void *all = NULL;
@@ -128,10 +134,13 @@ static int exchange(JobArray *a, size_t n, int rank, int size, int st, size_t *f
             }
             p += sizeof j->err;
             memcpy(&rll, p, sizeof rll); p += sizeof rll;
-            if ((int)hdr[0] % size != rank && j->status == SIM_OK &&
-                sim_result_unpack(j->res, j->veh, p, (size_t)rll) != 0)
-                result = BATCH_ENOMEM;
+            int theirs = (int)hdr[0] % size != rank && j->status == SIM_OK;
+            if (theirs && sim_result_unpack(j->res, j->veh, p, (size_t)rll) != 0) result = BATCH_ENOMEM;
             p += rll;
+            long long mll;
+            memcpy(&mll, p, sizeof mll); p += sizeof mll;
+            if (theirs && mll && vrsh_sim_minima_unpack(j->res, p, (size_t)mll) != 0) result = BATCH_ENOMEM;
+            p += mll;
             if (j->status != SIM_OK && j->status != SIM_NOTRUN && (size_t)hdr[0] < lowest) lowest = (size_t)hdr[0];
         }
     }
@@ -276,8 +285,6 @@ static int batch_l_run(lua_State *L)
         char fname[64];
         snprintf(fname, sizeof fname, "simulate_batch: job %zu", i + 1);
         vrsh_sim_minima(L, jidx, -1, j->veh, &j->opts, fname);
-        if (j->opts.on_sample && cluster_size() > 1)   /* the exchange carries no minima */
-            return luaL_error(L, "%s: option 'minima' is not available on a cluster", fname);
         lua_rawseti(L, 5, (lua_Integer)i + 1);
         lua_settop(L, 5);
     }

@@ -225,36 +225,62 @@ SimResult *vrsh_sim_newresult(lua_State *L, int truck_idx, int road_idx)
     return &u->res;
 }
 
-/* the axle numbers at idx (a number, or a list of 1 .. VEH_MAXTYRE of them,
- * each 1 .. naxle) into axles[] (0-based); returns how many.  what names the
- * argument in messages ("argument 'axles'", "option 'minima.axles'"), item
- * an element before its [i] ("axles", "option 'minima.axles'") */
+/* the value at idx as a whole number (a Lua number only, not a string), or
+ * *ok = 0 */
+static lua_Integer whole_number(lua_State *L, int idx, int *ok)
+{
+    *ok = 0;
+    return lua_type(L, idx) == LUA_TNUMBER ? lua_tointegerx(L, idx, ok) : 0;
+}
+
+/* the value at idx in messages: a number as written, else its type */
+static const char *got_str(lua_State *L, int idx)
+{
+    return lua_type(L, idx) == LUA_TNUMBER ? luaL_tolstring(L, idx, NULL) : luaL_typename(L, idx);
+}
+
+/* the axle numbers at idx (a number, or a list of 1 .. naxle different
+ * ones, each 1 .. naxle) into axles[] (0-based); returns how many.  what
+ * names the argument in messages ("argument 'axles'", "option
+ * 'minima.axles'"), item an element before its [i] ("axles", "option
+ * 'minima.axles'") */
 static int read_axles(lua_State *L, int idx, int naxle, int *axles, const char *fn, const char *what,
                       const char *item)
 {
     idx = lua_absindex(L, idx);
-    if (lua_isinteger(L, idx)) {
-        lua_Integer a = lua_tointeger(L, idx);
-        if (a < 1 || a > naxle) luaL_error(L, "%s: %s must be an axle number 1 .. %d (got %I)", fn, what, naxle, a);
+    int ok;
+    if (lua_type(L, idx) == LUA_TNUMBER) {
+        lua_Integer a = whole_number(L, idx, &ok);
+        if (!ok || a < 1 || a > naxle)
+            luaL_error(L, "%s: %s must be an axle number 1 .. %d (got %s)", fn, what, naxle, got_str(L, idx));
         axles[0] = (int)a - 1;
         return 1;
     }
     if (!lua_istable(L, idx))
         luaL_error(L, "%s: %s must be an axle number or a list of them (got %s)", fn, what, luaL_typename(L, idx));
     lua_Integer len = (lua_Integer)lua_rawlen(L, idx);
-    if (len < 1 || len > VEH_MAXTYRE)
-        luaL_error(L, "%s: %s must list 1 to %d axles (got %I)", fn, what, VEH_MAXTYRE, len);
+    if (len < 1 || len > naxle)
+        luaL_error(L, "%s: %s must list 1 to %d axles (got %I)", fn, what, naxle, len);
     for (lua_Integer i = 1; i <= len; i++) {
         lua_rawgeti(L, idx, i);
-        int isint = 0;
-        lua_Integer a = lua_tointegerx(L, -1, &isint);
-        if (!isint || a < 1 || a > naxle)
-            luaL_error(L, "%s: %s[%I] must be an axle number 1 .. %d (got %s)", fn, item, i, naxle,
-                       luaL_tolstring(L, -1, NULL));
+        lua_Integer a = whole_number(L, -1, &ok);
+        if (!ok || a < 1 || a > naxle)
+            luaL_error(L, "%s: %s[%I] must be an axle number 1 .. %d (got %s)", fn, item, i, naxle, got_str(L, -1));
         lua_pop(L, 1);
+        for (lua_Integer k = 1; k < i; k++)
+            if (axles[k - 1] == (int)a - 1) luaL_error(L, "%s: %s[%I] repeats axle %I", fn, item, i, a);
         axles[i - 1] = (int)a - 1;
     }
     return (int)len;
+}
+
+/* a block length at idx: a whole number >= 1 (unit: "samples", "rows") */
+static size_t read_block(lua_State *L, int idx, const char *fn, const char *what, const char *unit)
+{
+    int ok;
+    lua_Integer b = whole_number(L, idx, &ok);
+    if (!ok || b < 1) luaL_error(L, "%s: %s must be an integer >= 1 %s (got %s)", fn, what, unit, got_str(L, idx));
+    return (size_t)b;
 }
 
 /* Option 'minima' = {axles =, block =} of the option table at optidx for the
@@ -281,14 +307,7 @@ void vrsh_sim_minima(lua_State *L, int optidx, int residx, const Vehicle *v, Sim
     int na = read_axles(L, -1, naxle, axles, fname, "option 'minima.axles'", "option 'minima.axles'");
     lua_pop(L, 1);
     size_t block = 0;
-    if (vrsh_optfield(L, mt, "block") != LUA_TNIL) {
-        int isint = 0;
-        lua_Integer b = lua_tointegerx(L, -1, &isint);
-        if (!isint || b < 1)
-            luaL_error(L, "%s: option 'minima.block' must be an integer >= 1 samples (got %s)", fname,
-                       luaL_tolstring(L, -1, NULL));
-        block = (size_t)b;
-    }
+    if (vrsh_optfield(L, mt, "block") != LUA_TNIL) block = read_block(L, -1, fname, "option 'minima.block'", "samples");
     lua_pop(L, 2);
     if (!u->minima && !(u->minima = malloc(sizeof *u->minima)))
         luaL_error(L, "%s: out of memory for option 'minima'", fname);
@@ -300,6 +319,43 @@ void vrsh_sim_minima(lua_State *L, int optidx, int residx, const Vehicle *v, Sim
 
 /* after the run of a result with option 'minima': 0, or -1 when a block
  * minimum could not be stored (out of memory) */
+/* option 'minima''s values in bytes (the cluster exchange): whole, the
+ * number of blocks, the out-of-memory flag, the blocks; 0 bytes without
+ * the option.  buf NULL: the length only */
+size_t vrsh_sim_minima_pack(const SimResult *res, void *buf)
+{
+    const AxleMinima *m = ((const LResult *)res)->minima;
+    if (!m) return 0;
+    size_t len = sizeof(double) + 2 * sizeof(long long) + m->nb * sizeof(double);
+    if (buf) {
+        char *p = buf;
+        long long n[2] = { (long long)m->nb, m->oom };
+        memcpy(p, &m->whole, sizeof m->whole); p += sizeof m->whole;
+        memcpy(p, n, sizeof n); p += sizeof n;
+        if (m->nb) memcpy(p, m->blocks, m->nb * sizeof(double));
+    }
+    return len;
+}
+
+int vrsh_sim_minima_unpack(SimResult *res, const void *buf, size_t len)
+{
+    AxleMinima *m = ((LResult *)res)->minima;
+    const char *p = buf;
+    long long n[2];
+    if (!m || len < sizeof(double) + sizeof n) return -1;
+    memcpy(&m->whole, p, sizeof m->whole); p += sizeof m->whole;
+    memcpy(n, p, sizeof n); p += sizeof n;
+    if (n[0] < 0 || len != sizeof(double) + sizeof n + (size_t)n[0] * sizeof(double)) return -1;
+    double *b = n[0] ? malloc((size_t)n[0] * sizeof *b) : NULL;
+    if (n[0] && !b) return -1;
+    if (n[0]) memcpy(b, p, (size_t)n[0] * sizeof *b);
+    free(m->blocks);
+    m->blocks = b;
+    m->nb = m->cap = (size_t)n[0];
+    m->oom = (int)n[1];
+    return 0;
+}
+
 int vrsh_sim_minima_failed(const SimResult *res)
 {
     const LResult *u = (const LResult *)res;
@@ -645,8 +701,7 @@ static void push_minima(lua_State *L, const SimResult *res)
     lua_setfield(L, -2, "axles");
     if (m->block) { lua_pushinteger(L, (lua_Integer)m->block); lua_setfield(L, -2, "block"); }
     vrsh_setnum(L, "whole", m->whole);
-    lua_createtable(L, m->nb > 0x7fffffff ? 0x7fffffff : (int)m->nb, 0);
-    for (size_t b = 0; b < m->nb; b++) { lua_pushnumber(L, m->blocks[b]); lua_rawseti(L, -2, (lua_Integer)b + 1); }
+    vrsh_pusharray(L, m->blocks, m->nb);
     make_readonly(L, "res.minima.blocks", NULL);
     lua_setfield(L, -2, "blocks");
     make_readonly(L, "res.minima", NULL);
@@ -912,15 +967,7 @@ static int r_axle_minima(lua_State *L)
     const SimResult *res = checkrecord(L, fn);
     int axles[VEH_MAXTYRE];
     int na = read_axles(L, 2, res->naxle, axles, fn, "argument 'axles'", "axles");
-    size_t block = 0;
-    if (!lua_isnoneornil(L, 3)) {
-        int isint = 0;
-        lua_Integer b = lua_tointegerx(L, 3, &isint);
-        if (!isint || b < 1)
-            return luaL_error(L, "%s: argument 'block' must be an integer >= 1 rows (got %s)", fn,
-                              luaL_tolstring(L, 3, NULL));
-        block = (size_t)b;
-    }
+    size_t block = lua_isnoneornil(L, 3) ? 0 : read_block(L, 3, fn, "argument 'block'", "rows");
     size_t nb = block ? res->rec.n / block : 0;
     if (nb > (size_t)0x7fffffff) return luaL_error(L, "%s: too many blocks for a table", fn);
     /* the block minima in a userdata: freed by the collector on any error */
@@ -928,11 +975,7 @@ static int r_axle_minima(lua_State *L)
     double whole;
     record_axle_minima(res, axles, na, block, &whole, buf);
     lua_pushnumber(L, whole);
-    lua_createtable(L, (int)nb, 0);
-    for (size_t b = 0; b < nb; b++) {
-        lua_pushnumber(L, buf[b]);
-        lua_rawseti(L, -2, (lua_Integer)b + 1);
-    }
+    vrsh_pusharray(L, buf, nb);
     return 2;
 }
 

@@ -55,6 +55,11 @@ void vrsh_sim_account(lua_State *L, const struct SimResult *res);
 void vrsh_sim_minima(lua_State *L, int optidx, int residx, const struct Vehicle *v, struct SimOptions *o,
                      const char *fname);
 int vrsh_sim_minima_failed(const struct SimResult *res);
+/* the same option's values as bytes for the cluster exchange (buf NULL:
+ * the length; 0 without the option), and back into a result of a job
+ * with the same option (-1: malformed, or out of memory) */
+size_t vrsh_sim_minima_pack(const struct SimResult *res, void *buf);
+int vrsh_sim_minima_unpack(struct SimResult *res, const void *buf, size_t len);
 
 /* l_util.c: helpers shared by the bindings.  pushvrsh pushes the global
  * table `vrsh` (created when missing); fmtnum formats v with %.6g (for

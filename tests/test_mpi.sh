@@ -23,7 +23,7 @@ fail() { echo "FAIL mpi: $1"; nfail=$((nfail + 1)); }
 for n in 2 3; do
     if $MPIRUN -n $n "$MPIVRSH" -q tests/mpi/cluster.lua >"$tmp/n$n.txt" 2>"$tmp/n$n.err"; then
         if cmp -s "$tmp/one.txt" "$tmp/n$n.txt" && [ "$(wc -l <"$tmp/one.txt")" -ge 20 ]; then
-            pass "sweep, safe speed, fleet and records on $n ranks equal one process bit for bit"
+            pass "sweep, safe speed, fleet, records and batch minima on $n ranks equal one process bit for bit"
         else
             fail "$n ranks differ from one process: $(diff "$tmp/one.txt" "$tmp/n$n.txt" | head -5)"
         fi

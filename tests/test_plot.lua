@@ -251,5 +251,10 @@ test("wait = false: drawn in the background, put in place by p:wait(), the same 
   fails("plotjob:wait: a pending plot expected", p.wait, {})
   fails("plot.curves: option 'wait' must be a boolean %(got string%)", plot.curves, with { file = png, wait = "no" })
   fails("plot.curves: option 'wait = false' needs 'file'", plot.curves, with { wait = false })
-  os.execute('rm -rf "' .. d .. '"')
+  -- a pending plot dropped without p:wait() is still drawn, and leaves no temporary
+  local e = tmpdir()
+  plot.curves(with { file = e .. "/dropped.png", wait = false })
+  collectgarbage(); collectgarbage()
+  check(listdir(e) == "dropped.png" and readall(e .. "/dropped.png"), "a dropped plot: %s", listdir(e))
+  os.execute('rm -rf "' .. d .. '" "' .. e .. '"')
 end)

@@ -323,6 +323,17 @@ test("result:axle_minima: the smallest F_a/F_Sa, whole and in blocks, as a Lua l
     res.axle_minima, res, "2")
   fails("result:axle_minima: argument 'block' must be an integer >= 1 rows %(got 0%)", res.axle_minima, res, 2, 0)
   fails("result:axle_minima: argument 'block' must be an integer >= 1 rows %(got 2.5%)", res.axle_minima, res, 2, 2.5)
+  -- a repeated axle is refused (a list of many repeats once read past the tyres)
+  fails("result:axle_minima: axles%[3%] repeats axle 2", res.axle_minima, res, { 2, 3, 2 })
+  local many = {}
+  for i = 1, 33 do many[i] = 2 end
+  fails("result:axle_minima: argument 'axles' must list 1 to 5 axles %(got 33%)", res.axle_minima, res, many)
+  fails("simulate: option 'minima.axles' must list 1 to 5 axles %(got 33%)", simulate, t, road.iso8608 { length = 60 },
+    { speed = 72, minima = { axles = many } })
+  -- numbers only, as everywhere: not a string that reads as one
+  fails("result:axle_minima: axles%[1%] must be an axle number 1 %.%. 5 %(got string%)", res.axle_minima, res, { "2" })
+  fails("result:axle_minima: argument 'block' must be an integer >= 1 rows %(got string%)", res.axle_minima, res, 2, "5")
+  check(res:axle_minima(2.0) == res:axle_minima { 2 }, "2.0 is axle 2")
   local nr = simulate(t, road.iso8608 { class = "C", length = 60, seed = 1 }, { speed = 72, record = false })
   fails("result:axle_minima: nothing was recorded %(simulate with record = true%)", nr.axle_minima, nr, 2)
 end)

@@ -19,4 +19,14 @@ for j, r in ipairs(res) do
   local s = r:series("F3L")
   put("record %d %d %.17g %.17g %.17g", j, #s, s[1], s[#s // 2], r.axles[2].dlc)
 end
+-- option 'minima' in a batch: every rank gets every job's minima (jobs of
+-- other ranks through the exchange)
+local mj = {}
+for k = 1, 5 do
+  mj[k] = { truck = truck.new(), road = road.iso8608 { class = "D", length = 150, seed = k }, speed = 50 + 5 * k,
+            record = false, minima = { axles = { 2, 3 }, block = 97 } }
+end
+for j, r in ipairs(simulate_batch(mj, { progress = false })) do
+  put("minima %d %.17g %d %.17g %.17g", j, r.minima.whole, #r.minima.blocks, r.minima.blocks[1], r.minima.blocks[#r.minima.blocks])
+end
 if vrsh.rank() == 0 then print(table.concat(out, "\n")) end
