@@ -267,31 +267,25 @@ int main(void)
     model_init(&m, veh, r, v);
     Paper old;
     if (paper_init(&old, &t, r, v, err, sizeof err) != 0) { fprintf(stderr, "bench_core: %s\n", err); return 1; }
-    /* BENCH_CORE_ONLY=old: the old code's RK4 loop alone, best of three
-     * short runs (bench.lua measures it beside each figure it scales) */
+    /* BENCH_CORE_ONLY: one figure alone.  targets: the targets alternating
+     * with the old code (targets() above); old: the old code's RK4 loop
+     * alone, best of three short runs (bench.lua measures it beside each
+     * figure it scales); old1: one loop of it over 1000 s (about a second):
+     * two at once against one alone are what this machine gives two
+     * independent processes on two cores.  Anything else: every figure. */
     const char *only = getenv("BENCH_CORE_ONLY");
-    if (only && strcmp(only, "targets") == 0) {
-        int st = targets(veh, &old);
+    if (only && (!strcmp(only, "targets") || !strcmp(only, "old") || !strcmp(only, "old1"))) {
+        int st = 0;
+        if (!strcmp(only, "targets")) st = targets(veh, &old);
+        else if (!strcmp(only, "old1")) printf("paper_rk4_x_realtime %.0f\n", 1000.0 / rk4_paper(&old, 1000.0));
+        else {
+            double best = 0.0, sim = 20.0;
+            for (int rep = 0; rep < 3; rep++) best = fmax(best, sim / rk4_paper(&old, sim));
+            printf("paper_rk4_x_realtime %.0f\n", best);
+        }
         road_free(r);
         vehicle_unref(veh);
         return st;
-    }
-    /* BENCH_CORE_ONLY=old1: one loop of the old code over 1000 s (about a
-     * second): two of them at once against one alone are what this machine
-     * gives two independent processes on two cores */
-    if (only && strcmp(only, "old1") == 0) {
-        printf("paper_rk4_x_realtime %.0f\n", 1000.0 / rk4_paper(&old, 1000.0));
-        road_free(r);
-        vehicle_unref(veh);
-        return 0;
-    }
-    if (only && strcmp(only, "old") == 0) {
-        double best = 0.0, sim = 20.0;
-        for (int rep = 0; rep < 3; rep++) best = fmax(best, sim / rk4_paper(&old, sim));
-        printf("paper_rk4_x_realtime %.0f\n", best);
-        road_free(r);
-        vehicle_unref(veh);
-        return 0;
     }
 
     /* a trajectory by classic RK4 at 1 ms over 1000 m; keep NST states */

@@ -12,19 +12,9 @@ local mtype, huge = math.type, math.huge
 
 local function isnan(v) return v ~= v end
 
--- shortest "%.Ng" that reads back exactly (at most 17 digits); vrsh.shortest
--- is the same in C (3-4x faster: a CSV or a plot of 45 000 numbers took 0.2 s)
-local function lua_shortest(v)
-  if mtype(v) == "integer" then return fmt("%d", v) end
-  if isnan(v) then return "nan" end
-  if v == huge then return "inf" elseif v == -huge then return "-inf" end
-  for p = 15, 16 do
-    local s = fmt("%." .. p .. "g", v)
-    if tonumber(s) == v then return s end
-  end
-  return fmt("%.17g", v)
-end
-local shortest = rawget(_G, "vrsh") and vrsh.shortest or lua_shortest
+-- the shortest form that reads back exactly: vrsh.shortest (in C: a CSV or a
+-- plot of 45 000 numbers took 0.2 s in Lua)
+local shortest = vrsh.shortest
 function M.number(v)
   if type(v) ~= "number" then error(fmt("report.number: argument must be a number (got %s)", type(v)), 2) end
   return shortest(v)

@@ -163,10 +163,7 @@ int metrics_init(Metrics *m, const Vehicle *v)
 
 void metrics_free(Metrics *m)
 {
-    if (m->hist) {
-        if (m->mem) hist_put(m);
-        else free(m->hist);
-    }
+    if (m->hist) hist_put(m);   /* metrics_init leaves both or neither */
     free(m->mem);
     m->mem = NULL;
     m->hist = NULL;

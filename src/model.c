@@ -334,20 +334,21 @@ VMATH_INLINE void rhs(const Model *m, const ModelRoad *in, const double *restric
         }
         store_sr(ST + 2 * VEH_GU * g, S, R);
     }
+    /* every tyre's second Z term is padding on one DOF (tz1): loaded once */
+    const int tz1 = v->tz1;
+    const vlane q1z = tz1 >= 0 ? splat(il ? y[2 * tz1] : q[tz1]) : splat(0.0);
+    const vlane w1z = tz1 >= 0 ? splat(il ? y[2 * tz1 + 1] : w[tz1]) : splat(0.0);
     for (int h = 0; h < v->ntpair; h++) {
         const VehTPair *P = &v->tp[h];
-        vlane q0, w0, q1, w1, qp, wp;
+        vlane q0, w0, q1 = q1z, w1 = w1z, qp, wp;
         if (il) {
             gather2_qw(y, P->zq[0], &q0, &w0);
             gather2_qw(y, P->pq, &qp, &wp);
-            /* every tyre's second Z term is padding on one DOF: one pair of loads */
-            if (v->tz1 >= 0) { q1 = splat(y[2 * v->tz1]); w1 = splat(y[2 * v->tz1 + 1]); }
-            else gather2_qw(y, P->zq[1], &q1, &w1);
+            if (tz1 < 0) gather2_qw(y, P->zq[1], &q1, &w1);
         } else {
             q0 = gather2(q, P->zd[0]); w0 = gather2(w, P->zd[0]);
             qp = gather2(q, P->pd); wp = gather2(w, P->pd);
-            if (v->tz1 >= 0) { q1 = splat(q[v->tz1]); w1 = splat(w[v->tz1]); }
-            else { q1 = gather2(q, P->zd[1]); w1 = gather2(w, P->zd[1]); }
+            if (tz1 < 0) { q1 = gather2(q, P->zd[1]); w1 = gather2(w, P->zd[1]); }
         }
         tyre_pairs(P, q0, w0, q1, w1, qp, wp, in, h, FV, ST);
     }

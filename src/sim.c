@@ -333,7 +333,7 @@ static int run_rk4(SimRun *s)
         ModelRoad *sw = now; now = end; end = sw;
         if (tn != t + dt) model_road(m, tn, now);
         if (bad) model_deinterleave(v, y, yp);
-        if ((st = sim_rk4_stepped(s, bad ? yp : NULL)) != SIM_OK) return st;
+        if ((st = sim_rk4_stepped_to(s, tn, bad ? yp : NULL)) != SIM_OK) return st;
     }
     return SIM_OK;
 }
