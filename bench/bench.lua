@@ -486,7 +486,8 @@ if got.old then
   -- the same against the old code's rate beside each run (median of the runs)
   local function against(what, have, want)
     if not have then return end
-    row("T targets", what, fmt("%.2fx the old code against %.2fx: %s", have, want, have >= want and "met" or "not met"))
+    local f = math.abs(have - want) < 0.005 and "%.3fx the old code against %.3fx: %s" or "%.2fx the old code against %.2fx: %s"
+    row("T targets", what, fmt(f, have, want, have >= want and "met" or "not met"))
   end
   against("one run, record off, each run beside the old code (2500 / 1759)", got.one_ratio, 2500 / 1759)
   against("batch of 200, 1 worker, each run beside the old code (5000 / 1759)", got.batch_ratio, 5000 / 1759)
@@ -500,7 +501,9 @@ if got.old then
   against("batch of 200, 1 worker, alternating with the old code in one process (5000 / 1759)", batch_alt, 5000 / 1759)
   local function ratio(what, have, want)
     if not have then return end
-    row("T targets", what, fmt("%.2f: %s", have, have >= want and "met" or "not met"))
+    -- three decimals where two would round onto the bound ("1.90: not met")
+    local f = math.abs(have - want) < 0.005 and "%.3f: %s" or "%.2f: %s"
+    row("T targets", what, fmt(f, have, have >= want and "met" or "not met"))
   end
   if got.batch and got.batch2 then
     ratio(fmt("batch on %d workers >= 1.9x of 1 worker", NCORES), got.batch2 / got.batch, 1.9)
