@@ -23,8 +23,10 @@ void model_init(Model *m, const Vehicle *veh, const Road *r, double v)
 
 /* e^y for -40 <= y <= 0 (what tanh_fast needs) to about 1 ulp, inline:
  * y = k ln2 + r with |r| <= ln2/2 (Cody-Waite: ln2 split so k ln2_hi is
- * exact), e^r by its Taylor series to r^13 (the remainder is below 5e-18),
- * evaluated in Estrin's scheme for a short dependency chain, times 2^k built
+ * exact), e^r by a polynomial of degree 11 (vmath.h's EXPN_C*: the Taylor
+ * series economised, within 3.1e-18 of e^r before rounding; e^y is within
+ * 3.9e-16 relative), evaluated in Estrin's scheme for a short dependency
+ * chain, times 2^k built
  * from its bits: k is read from the bits of the shifted sum, with no
  * conversion to an integer, so a NaN flows through to the result.  Five
  * times cheaper than a call to the C library's exp. */
@@ -37,13 +39,12 @@ static inline double exp_neg(double y)
     double kf = ks.d - shift;
     double r = (y - kf * ln2_hi) - kf * ln2_lo;
     double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-    /* 1/n! for n = 0 .. 13 */
-    double p01 = 1.0 + r, p23 = 0.5 + r * (1.0 / 6.0), p45 = (1.0 / 24.0) + r * (1.0 / 120.0);
-    double p67 = (1.0 / 720.0) + r * (1.0 / 5040.0), p89 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
-    double pab = (1.0 / 3628800.0) + r * (1.0 / 39916800.0), pcd = (1.0 / 479001600.0) + r * (1.0 / 6227020800.0);
+    /* c0 = c1 = 1 */
+    double p01 = 1.0 + r, p23 = EXPN_C2 + r * EXPN_C3, p45 = EXPN_C4 + r * EXPN_C5;
+    double p67 = EXPN_C6 + r * EXPN_C7, p89 = EXPN_C8 + r * EXPN_C9, pab = EXPN_C10 + r * EXPN_C11;
     double p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
-    double p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
-    double p = p07 + r8 * p8d;
+    double p07 = p03 + r4 * p47;
+    double p = p07 + r8 * p8b;
     two.u = (ks.u - 0x4338000000000000ULL + 1023) << 52;
     return p * two.d;
 }
@@ -65,6 +66,7 @@ static inline double tanh_fast(double x)
 }
 
 double model_tanh(double x) { return tanh_fast(x); }
+double model_exp_neg(double y) { return exp_neg(y); }
 
 /* four units' values of one term: x[i[0]] .. x[i[3]] */
 VMATH_INLINE vlane gather(const double *x, const int *i)

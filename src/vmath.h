@@ -78,6 +78,23 @@ VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
 
 #define VMATH_4(x) { x, x, x, x }
 
+/* e^r's polynomial for |r| <= ln2/2 (exp_neg): degree 11, c0 = c1 = 1, the
+ * Taylor series to r^24 economised on |r| <= 0.3466 (its Chebyshev terms
+ * T12 .. T24 dropped, 3.1e-18 of e^r at most), its coefficients rounded to
+ * double.  Two terms fewer than the Taylor series to r^13 at the same
+ * accuracy: e^y within 3.9e-16 relative on -40 <= y <= 0, as before
+ * (tests/c/test_lanes.c). */
+#define EXPN_C2 0x1.0000000000011p-1
+#define EXPN_C3 0x1.5555555555562p-3
+#define EXPN_C4 0x1.555555554f0bdp-5
+#define EXPN_C5 0x1.111111110db6cp-7
+#define EXPN_C6 0x1.6c16c187ff82fp-10
+#define EXPN_C7 0x1.a01a01b80532ep-13
+#define EXPN_C8 0x1.a01991a2e8693p-16
+#define EXPN_C9 0x1.71dde763b5930p-19
+#define EXPN_C10 0x1.28b40e50912c4p-22
+#define EXPN_C11 0x1.af7868d2a36dap-26
+
 /* model.c's exp_neg and tanh_fast's constants, as whole vectors in memory:
  * read through a pointer the compiler cannot see through, they stay
  * operands in memory instead of being built or broadcast into registers
@@ -86,9 +103,9 @@ VMATH_INLINE const vlane *tanh_consts(void)
 {
     static const vlane C[] = {
         VMATH_4(1.4426950408889634), VMATH_4(0x1.8p52), VMATH_4(0x1.62e42fee00000p-1), VMATH_4(0x1.a39ef35793c76p-33),
-        VMATH_4(1.0), VMATH_4(0.5), VMATH_4(1.0 / 6.0), VMATH_4(1.0 / 24.0), VMATH_4(1.0 / 120.0),
-        VMATH_4(1.0 / 720.0), VMATH_4(1.0 / 5040.0), VMATH_4(1.0 / 40320.0), VMATH_4(1.0 / 362880.0),
-        VMATH_4(1.0 / 3628800.0), VMATH_4(1.0 / 39916800.0), VMATH_4(1.0 / 479001600.0), VMATH_4(1.0 / 6227020800.0),
+        VMATH_4(1.0), VMATH_4(EXPN_C2), VMATH_4(EXPN_C3), VMATH_4(EXPN_C4), VMATH_4(EXPN_C5),
+        VMATH_4(EXPN_C6), VMATH_4(EXPN_C7), VMATH_4(EXPN_C8), VMATH_4(EXPN_C9),
+        VMATH_4(EXPN_C10), VMATH_4(EXPN_C11),
         VMATH_4(-2.0), VMATH_4(-40.0)
     };
     const vlane *c = C;
@@ -119,10 +136,10 @@ VMATH_INLINE vlane exp_neg_v(vlane y)
     vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
     vlane p01 = C[4] + r, p23 = C[5] + r * C[6], p45 = C[7] + r * C[8];
     vlane p67 = C[9] + r * C[10], p89 = C[11] + r * C[12];
-    vlane pab = C[13] + r * C[14], pcd = C[15] + r * C[16];
+    vlane pab = C[13] + r * C[14];
     vlane p03 = p01 + r2 * p23, p47 = p45 + r2 * p67, p8b = p89 + r2 * pab;
-    vlane p07 = p03 + r4 * p47, p8d = p8b + r4 * pcd;
-    vlane p = p07 + r8 * p8d;
+    vlane p07 = p03 + r4 * p47;
+    vlane p = p07 + r8 * p8b;
     vlane two = (vlane)(((vbits)ks + tanh_bits()[2]) << 52);
     return p * two;
 }
@@ -133,8 +150,8 @@ VMATH_INLINE vlane tanh_v(vlane x)
     const vlane *C = tanh_consts();
     const vbits *B = tanh_bits();
     vlane a = (vlane)((vbits)x & B[1]);
-    vlane y = C[17] * a;
-    y = vmax_keep_nan(y, C[18]);   /* y < -40 ? -40 : y */
+    vlane y = C[15] * a;
+    y = vmax_keep_nan(y, C[16]);   /* y < -40 ? -40 : y */
     vlane e = exp_neg_v(y);
     vlane t = (C[4] - e) / (C[4] + e);
     return (vlane)(((vbits)t & B[1]) | ((vbits)x & B[0]));
