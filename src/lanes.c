@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* the vector types and helpers (sel, sel_gt, splat, exp_neg_v, tanh_v), the AVX2
+/* the vector types and helpers (sel, sel_gt, splat, exp_m2_v, tanh_v), the AVX2
  * clones and the FLT_EVAL_METHOD check: vmath.h */
 #define LANES_CLONES VMATH_CLONES
 #define LANES_INLINE VMATH_INLINE

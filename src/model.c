@@ -21,21 +21,23 @@ void model_init(Model *m, const Vehicle *veh, const Road *r, double v)
     m->v = v;
 }
 
-/* e^y for -40 <= y <= 0 (what tanh_fast needs) to about 1 ulp, inline:
- * y = k ln2 + r with |r| <= ln2/2 (Cody-Waite: ln2 split so k ln2_hi is
+/* e^-2a for 0 <= a <= 20 (what tanh_fast needs) to about 1 ulp, inline:
+ * y = -2a = k ln2 + r with |r| <= ln2/2 (Cody-Waite: ln2 split so k ln2_hi is
  * exact), e^r by a polynomial of degree 11 (vmath.h's EXPN_C*: the Taylor
  * series economised, within 3.1e-18 of e^r before rounding; e^y is within
  * 3.9e-16 relative), evaluated in Estrin's scheme for a short dependency
- * chain, times 2^k built
- * from its bits: k is read from the bits of the shifted sum, with no
+ * chain, times 2^k built from its bits: k is read from the bits of the shifted sum, with no
  * conversion to an integer, so a NaN flows through to the result.  Five
  * times cheaper than a call to the C library's exp. */
-static inline double exp_neg(double y)
+static inline double exp_m2(double a)
 {
     const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
     const double shift = 0x1.8p52;                 /* adding it rounds to an integer */
     union { double d; unsigned long long u; } ks, two;
-    ks.d = y * inv_ln2 + shift;                    /* k in the low bits of the mantissa */
+    /* k in the low bits of the mantissa: a (-2 / ln2) is y / ln2 to the bit
+     * (scaling by 2 is exact), so y = -2a is not on the path to k */
+    ks.d = a * (-2.0 * inv_ln2) + shift;
+    double y = -2.0 * a;
     double kf = ks.d - shift;
     double r = (y - kf * ln2_hi) - kf * ln2_lo;
     double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
@@ -59,14 +61,14 @@ static inline double exp_neg(double y)
  * (it fails the clamp's comparison).  lanes.c computes the same, lane by lane. */
 static inline double tanh_fast(double x)
 {
-    double a = fabs(x), y = -2.0 * a;
-    if (y < -40.0) y = -40.0;
-    double e = exp_neg(y);
+    double a = fabs(x);
+    if (a > 20.0) a = 20.0;
+    double e = exp_m2(a);
     return copysign((1.0 - e) / (1.0 + e), x);
 }
 
 double model_tanh(double x) { return tanh_fast(x); }
-double model_exp_neg(double y) { return exp_neg(y); }
+double model_exp_m2(double a) { return exp_m2(a); }
 
 /* four units' values of one term: x[i[0]] .. x[i[3]] */
 VMATH_INLINE vlane gather(const double *x, const int *i)

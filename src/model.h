@@ -51,7 +51,7 @@ void model_road2(const Model *m, double ta, double tb, ModelRoad *a, ModelRoad *
 
 /* The friction's smoothed sign, tanh to 2.3e-16 (vrsh-model(7), NUMERICS). */
 double model_tanh(double x);
-/* Its exponential, e^y for -40 <= y <= 0 to 3.9e-16 relative (for the tests). */
-double model_exp_neg(double y);
+/* Its exponential, e^-2a for 0 <= a <= 20 to 3.9e-16 relative (for the tests). */
+double model_exp_m2(double a);
 
 #endif

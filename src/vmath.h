@@ -1,5 +1,5 @@
 /* vmath.h — four doubles in one vector (GCC vector extensions) and the
- * vector forms of model.c's exp_neg and tanh_fast, for the two right-hand
+ * vector forms of model.c's exp_m2 and tanh_fast, for the two right-hand
  * sides that compute four things at once: the lanes (lanes.c, four runs)
  * and the one-run code (model.c, four units of one run).  A vector lane
  * performs the scalar code's operations in the same order, and a branch
@@ -78,11 +78,11 @@ VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
 
 #define VMATH_4(x) { x, x, x, x }
 
-/* e^r's polynomial for |r| <= ln2/2 (exp_neg): degree 11, c0 = c1 = 1, the
+/* e^r's polynomial for |r| <= ln2/2 (exp_m2): degree 11, c0 = c1 = 1, the
  * Taylor series to r^24 economised on |r| <= 0.3466 (its Chebyshev terms
  * T12 .. T24 dropped, 3.1e-18 of e^r at most), its coefficients rounded to
  * double.  Two terms fewer than the Taylor series to r^13 at the same
- * accuracy: e^y within 3.9e-16 relative on -40 <= y <= 0, as before
+ * accuracy: e^-2a within 3.9e-16 relative on 0 <= a <= 20, as before
  * (tests/c/test_lanes.c). */
 #define EXPN_C2 0x1.0000000000011p-1
 #define EXPN_C3 0x1.5555555555562p-3
@@ -95,18 +95,18 @@ VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
 #define EXPN_C10 0x1.28b40e50912c4p-22
 #define EXPN_C11 0x1.af7868d2a36dap-26
 
-/* model.c's exp_neg and tanh_fast's constants, as whole vectors in memory:
+/* model.c's exp_m2 and tanh_fast's constants, as whole vectors in memory:
  * read through a pointer the compiler cannot see through, they stay
  * operands in memory instead of being built or broadcast into registers
  * one by one (and kept there, or spilt, across the code around them) */
 VMATH_INLINE const vlane *tanh_consts(void)
 {
     static const vlane C[] = {
-        VMATH_4(1.4426950408889634), VMATH_4(0x1.8p52), VMATH_4(0x1.62e42fee00000p-1), VMATH_4(0x1.a39ef35793c76p-33),
+        VMATH_4(-2.0 * 1.4426950408889634), VMATH_4(0x1.8p52), VMATH_4(0x1.62e42fee00000p-1), VMATH_4(0x1.a39ef35793c76p-33),
         VMATH_4(1.0), VMATH_4(EXPN_C2), VMATH_4(EXPN_C3), VMATH_4(EXPN_C4), VMATH_4(EXPN_C5),
         VMATH_4(EXPN_C6), VMATH_4(EXPN_C7), VMATH_4(EXPN_C8), VMATH_4(EXPN_C9),
         VMATH_4(EXPN_C10), VMATH_4(EXPN_C11),
-        VMATH_4(-2.0), VMATH_4(-40.0)
+        VMATH_4(-2.0), VMATH_4(20.0)
     };
     const vlane *c = C;
     __asm__("" : "+r"(c));
@@ -125,12 +125,13 @@ VMATH_INLINE const vbits *tanh_bits(void)
     return b;
 }
 
-/* model.c's exp_neg, lane by lane */
-VMATH_INLINE vlane exp_neg_v(vlane y)
+/* model.c's exp_m2, lane by lane */
+VMATH_INLINE vlane exp_m2_v(vlane a)
 {
     const vlane *C = tanh_consts();
-    const vlane inv_ln2 = C[0], shift = C[1], ln2_hi = C[2], ln2_lo = C[3];
-    vlane ks = y * inv_ln2 + shift;
+    const vlane m2_inv_ln2 = C[0], shift = C[1], ln2_hi = C[2], ln2_lo = C[3];
+    vlane ks = a * m2_inv_ln2 + shift;
+    vlane y = C[15] * a;
     vlane kf = ks - shift;
     vlane r = (y - kf * ln2_hi) - kf * ln2_lo;
     vlane r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
@@ -144,15 +145,23 @@ VMATH_INLINE vlane exp_neg_v(vlane y)
     return p * two;
 }
 
+/* b < a ? b : a, lane by lane: minpd's own rule (one minpd), so a NaN a
+ * fails the compare and stays a NaN */
+VMATH_INLINE vlane vmin_keep_nan(vlane a, vlane b)
+{
+    vlane o;
+    for (int l = 0; l < VW; l++) o[l] = b[l] < a[l] ? b[l] : a[l];
+    return o;
+}
+
 /* model.c's tanh_fast, lane by lane */
 VMATH_INLINE vlane tanh_v(vlane x)
 {
     const vlane *C = tanh_consts();
     const vbits *B = tanh_bits();
     vlane a = (vlane)((vbits)x & B[1]);
-    vlane y = C[15] * a;
-    y = vmax_keep_nan(y, C[16]);   /* y < -40 ? -40 : y */
-    vlane e = exp_neg_v(y);
+    a = vmin_keep_nan(a, C[16]);   /* a > 20 ? 20 : a */
+    vlane e = exp_m2_v(a);
     vlane t = (C[4] - e) / (C[4] + e);
     return (vlane)(((vbits)t & B[1]) | ((vbits)x & B[0]));
 }

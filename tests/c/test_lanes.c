@@ -580,27 +580,27 @@ TEST(pool_blow_up_in_a_lane_is_sim_runs)
 }
 
 /* the friction's tanh: the bound the manual states, odd, NaN and the limits */
-/* the tanh's exponential on its whole range, -40 <= y <= 0: within 3.9e-16
- * relative (vrsh-model(7)); the points include both sides of every
- * reduction boundary (k + 1/2) ln 2, where |r| is largest */
+/* the tanh's exponential on its whole range, e^-2a for 0 <= a <= 20:
+ * within 3.9e-16 relative (vrsh-model(7)); the points include both sides
+ * of every reduction boundary, -2a = (k + 1/2) ln 2, where |r| is largest */
 TEST(friction_exp_within_its_bound)
 {
     volatile long double one = 1.0L, tiny = LDBL_EPSILON;
     int extended = one + tiny != one && LDBL_MANT_DIG > DBL_MANT_DIG;
     /* the C library's exp (within an ulp) where long double is no wider */
     long double slack = extended ? 0.0L : 2.3e-16L, worst = 0;
-    double wy = 0;
+    double wa = 0;
     for (long i = 0; i <= 400000; i++) {
-        double y = -40.0 * (double)i / 4e5;
-        if (i % 4 == 1) y = -(double)(i % 57 + 0.5) * 0x1.62e42fefa39efp-1 * (1.0 + (double)(i % 7 - 3) * 0x1p-52);
-        if (i % 4 == 3) y = -1e-12 * pow(1e12, (double)i / 4e5);
-        long double want = extended ? expl((long double)y) : (long double)exp(y);
-        long double e = fabsl((long double)model_exp_neg(y) - want) / want;
-        if (e > worst) { worst = e; wy = y; }
+        double a = 20.0 * (double)i / 4e5;
+        if (i % 4 == 1) a = (double)(i % 57 + 0.5) * 0x1.62e42fefa39efp-2 * (1.0 + (double)(i % 7 - 3) * 0x1p-52);
+        if (i % 4 == 3) a = 1e-12 * pow(1e12, (double)i / 4e5);
+        long double want = extended ? expl(-2.0L * (long double)a) : (long double)exp(-2.0 * a);
+        long double e = fabsl((long double)model_exp_m2(a) - want) / want;
+        if (e > worst) { worst = e; wa = a; }
     }
-    CHECK(worst <= 3.9e-16L + slack, "largest relative error %Lg at y = %.17g", worst, wy);
-    CHECK(model_exp_neg(0.0) == 1.0 && model_exp_neg(-0.0) == 1.0, "e^0: %.17g", model_exp_neg(0.0));
-    CHECK(isnan(model_exp_neg(NAN)), "NaN: %g", model_exp_neg(NAN));
+    CHECK(worst <= 3.9e-16L + slack, "largest relative error %Lg at a = %.17g", worst, wa);
+    CHECK(model_exp_m2(0.0) == 1.0 && model_exp_m2(-0.0) == 1.0, "e^0: %.17g", model_exp_m2(0.0));
+    CHECK(isnan(model_exp_m2(NAN)), "NaN: %g", model_exp_m2(NAN));
 }
 
 TEST(friction_tanh_within_its_bound)
