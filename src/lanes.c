@@ -440,8 +440,13 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
     const vlane zero = splat(0.0);
     vlane tl = vload(t);
     vlane vt = V * tl;
+    /* two passes: every unit's piece address first, then the pieces, so
+     * that the loads of every unit are in flight together (in one pass each
+     * unit's loads waited on its own chain of address arithmetic, and the
+     * roads took a quarter longer) */
+    vlane TT[VEH_MAXTYRE];
+    vmask MID[VEH_MAXTYRE], POS[VEH_MAXTYRE], A[VEH_MAXTYRE];
     for (int u = 0; u < v->ntunit; u++) {
-        const int k = v->tu[u].e;
         vlane x = vt - lm->rtoff[u];
         vmask pos = (x > 0.0) & live;
         vlane uu = x * inv_dx;
@@ -454,13 +459,19 @@ void lanes_road(const LaneModel *lm, const double *t, LaneRoad *in)
         vmask up = ri > us;
         vlane fi = ri - (vlane)((vbits)up & (vbits)splat(1.0));
         vmask i = ((vmask)kk - 0x4330000000000000LL) + up;
-        vlane tt = (us - fi) * dx;
+        TT[u] = (us - fi) * dx;
         /* the pieces' addresses, cf + 8 i, in one vector of integers */
-        vmask a = lm->rcf + (i << 6);
+        A[u] = lm->rcf + (i << 6);
+        MID[u] = mid;
+        POS[u] = pos;
+    }
+    for (int u = 0; u < v->ntunit; u++) {
+        const int k = v->tu[u].e;
+        const vmask a = A[u], mid = MID[u], pos = POS[u];
         const double *p0 = (const double *)(intptr_t)a[0], *p1 = (const double *)(intptr_t)a[1];
         const double *p2 = (const double *)(intptr_t)a[2], *p3 = (const double *)(intptr_t)a[3];
         vlane h0, dh0, h1, dh1;
-        piece_v(p0, p1, p2, p3, tt, &h0, &dh0, &h1, &dh1);
+        piece_v(p0, p1, p2, p3, TT[u], &h0, &dh0, &h1, &dh1);
         h0 = sel(mid, h0, sel(pos, lm->rhend[0], zero));
         h1 = sel(mid, h1, sel(pos, lm->rhend[1], zero));
         vlane hd0 = V * sel(mid, dh0, zero), hd1 = V * sel(mid, dh1, zero);
