@@ -216,6 +216,16 @@ end
 ---------------------------------------------------------------------------
 if want(4) then
   say("4. batch ...")
+  -- the lanes' RK4 loop alone (bench_core's BENCH_CORE_ONLY=lanes): four
+  -- runs, their k1, the step and the two roads, with and without the roads
+  do
+    local out = sh("BENCH_CORE_ONLY=lanes build/bench/bench_core 2>/dev/null")
+    local a, b = tonumber(out:match("lanes_step_ns%s+(%S+)")), tonumber(out:match("lanes_step_noroad_ns%s+(%S+)"))
+    if a and b then
+      row("4 batch", "the lanes' RK4 loop alone, ns per step of 4 runs: all / without the roads",
+        fmt("%.0f / %.0f (%.0f ns per right-hand side per lane)", a, b, a / 16))
+    end
+  end
   -- 200 runs of one vehicle: 5 classes x 10 speeds x 4 seeds, 500 m
   local function jobs_for(t)
     local jobs = {}

@@ -104,8 +104,10 @@ static double rk4_paper(const Paper *m, double seconds)
 }
 
 /* the RK4 loop of rk4_general with LANES runs of m in the lanes (the
- * lanes' own step, road shared as there); CPU seconds */
-static double rk4_lanes(const Model *m, double seconds)
+ * lanes' own step, road shared as there); CPU seconds.  roads 0: the roads
+ * read once before the loop, not in it (what the roads cost is the
+ * difference) */
+static double rk4_lanes(const Model *m, double seconds, int roads)
 {
     LaneModel lm;
     if (lanemodel_init(&lm, m->veh) != 0) return NAN;
@@ -120,12 +122,16 @@ static double rk4_lanes(const Model *m, double seconds)
     double t0 = now();
     for (int l = 0; l < LANES; l++) tl[l] = 0.0;
     lanes_road(&lm, tl, a);
+    lanes_road(&lm, tl, &mid);
+    lanes_road(&lm, tl, b);
     for (long k = 0; k < n; k++) {
         double t = (double)k * dt;
-        for (int l = 0; l < LANES; l++) tl[l] = t + 0.5 * dt;
-        lanes_road(&lm, tl, &mid);
-        for (int l = 0; l < LANES; l++) tl[l] = t + dt;
-        lanes_road(&lm, tl, b);
+        if (roads) {
+            for (int l = 0; l < LANES; l++) tl[l] = t + 0.5 * dt;
+            lanes_road(&lm, tl, &mid);
+            for (int l = 0; l < LANES; l++) tl[l] = t + dt;
+            lanes_road(&lm, tl, b);
+        }
         lanes_rhs(&lm, a, y, k1, NULL, NULL);
         lanes_rk4(&lm, h, y, k1, &mid, b, yn);
         memcpy(y, yn, sizeof y);
@@ -272,8 +278,21 @@ int main(void)
      * alone, best of three short runs (bench.lua measures it beside each
      * figure it scales); old1: one loop of it over 1000 s (about a second):
      * two at once against one alone are what this machine gives two
-     * independent processes on two cores.  Anything else: every figure. */
+     * independent processes on two cores.  lanes: the lanes' RK4 loop
+     * (four runs, the k1 right-hand side, the step, the two roads), ns per
+     * step of the four, with its roads and without, alternating 10 times
+     * each, the fastest of each: how a change to lanes.c is judged (two
+     * builds, each run a few times in turn).  Anything else: every figure. */
     const char *only = getenv("BENCH_CORE_ONLY");
+    if (only && !strcmp(only, "lanes")) {
+        double best[2] = { INFINITY, INFINITY }, sim = 20.0;
+        for (int rep = 0; rep < 20; rep++) best[rep & 1] = fmin(best[rep & 1], rk4_lanes(&m, sim, rep & 1));
+        printf("lanes_step_ns %.1f\nlanes_step_noroad_ns %.1f\n", best[1] / (sim / 1e-3) * 1e9,
+               best[0] / (sim / 1e-3) * 1e9);
+        road_free(r);
+        vehicle_unref(veh);
+        return 0;
+    }
     if (only && (!strcmp(only, "targets") || !strcmp(only, "old") || !strcmp(only, "old1"))) {
         int st = 0;
         if (!strcmp(only, "targets")) st = targets(veh, &old);
@@ -386,7 +405,7 @@ int main(void)
                 }
             lrhs[rep] = (now() - t0) / ((double)passes * groups * LANES) * 1e9;
             sink = acc;
-            lrk[rep] = LANES * sim_s / rk4_lanes(&m, sim_s);
+            lrk[rep] = LANES * sim_s / rk4_lanes(&m, sim_s, 1);
         }
         free(Y);
         lanemodel_free(&lm);
