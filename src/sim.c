@@ -324,14 +324,14 @@ static int run_rk4(SimRun *s)
             if ((st = sim_rk4_samples(s, yp, kp, FT, D, &over)) != SIM_OK) return st;
         }
         if (over) break;
-        /* the last stage runs at t + dt, the next step starts at (k+1) dt: the
-         * same road when the two round alike (2 steps in 3 at dt = 1 ms; callgrind) */
+        /* the last stage runs at the next step's time (k+1) dt, not at t + dt
+         * (which rounds otherwise in one step in three at dt = 1 ms): its road
+         * is the next step's first */
         double t = s->t, tn = sim_rk4_next_t(s);
-        model_road2(m, t + 0.5 * dt, t + dt, &mid, end);   /* both in one pass */
+        model_road2(m, t + 0.5 * dt, tn, &mid, end);   /* both in one pass */
         int bad = rk4_step_road_il(s, dt, y, k1, &mid, end, yn);   /* sim_blown's truth on yn */
         double *ysw = y; y = yn; yn = ysw;
         ModelRoad *sw = now; now = end; end = sw;
-        if (tn != t + dt) model_road(m, tn, now);
         if (bad) model_deinterleave(v, y, yp);
         if ((st = sim_rk4_stepped_to(s, tn, bad ? yp : NULL)) != SIM_OK) return st;
     }

@@ -102,9 +102,9 @@ typedef struct Lanes {
     MetricsLanes ml;          /* the runs' statistics while they are here */
     int busy;                 /* bit l: lane l holds a run */
     /* each lane's k (its run's s->k, as a double) and step dt (0 in an idle
-     * lane); the stages' times of the step, t + dt/2 and t + dt, and the
-     * next step's start (k+1) dt, from them as sim.c's (t = k dt) */
-    vlane kd, dt, tm, te, tn;
+     * lane); the stages' times of the step, t + dt/2 and the next step's
+     * start (k+1) dt, from them as sim.c's (t = k dt) */
+    vlane kd, dt, tm, tn;
 } Lanes;
 
 static void lane_idle(Lanes *w, int l)
@@ -246,34 +246,21 @@ static void run_lanes(SimPool *p, Lanes *w, size_t c, size_t first)
         /* a freed lane takes its next run before the others step on */
         if (freed && !spent) continue;
         /* the times of every lane at once, each the value sim.c computes
-         * from its k (an idle lane's: 0); the next step starts at (k+1) dt:
-         * the same road as the last stage's at t + dt unless the two round
-         * otherwise */
+         * from its k (an idle lane's: 0): the midpoint t + dt/2, the last
+         * stage at the next step's (k+1) dt, whose road is the next step's
+         * first */
         const vlane t = w->kd * w->dt;
         w->tm = t + 0.5 * w->dt;
-        w->te = t + w->dt;
         w->tn = (w->kd + 1.0) * w->dt;
-        const vlane_mask ne = w->tn != w->te;
-        int reread = (int)((ne[0] & 1) | (ne[1] & 2) | (ne[2] & 4) | (ne[3] & 8));
-        const double *h = (const double *)&w->dt, *tm = (const double *)&w->tm, *te = (const double *)&w->te;
+        const double *h = (const double *)&w->dt, *tm = (const double *)&w->tm;
         const double *tn = (const double *)&w->tn;
         lanes_road(&w->lm, tm, &w->mid);
-        lanes_road(&w->lm, te, end);
+        lanes_road(&w->lm, tn, end);
         /* bit l of bad: lane l's new state fails sim_blown */
         int bad = lanes_rk4(&w->lm, h, w->y, w->k1, &w->mid, end, w->yn);
         w->kd += 1.0;       /* sim_rk4_stepped_to's k++, below */
         vlane *ysw = w->y; w->y = w->yn; w->yn = ysw;
         LaneRoad *sw = now; now = end; end = sw;
-        /* lanes that re-read mostly do so together (at dt = 1 ms the four
-         * lanes or none, callgrind), and one lanes_road costs about two
-         * lanes_road_lane: three or more lanes at once (the others' road at
-         * tn = te is the one they have); r2: reread without its lowest lane */
-        int r2 = reread & (reread - 1);
-        if (r2 & (r2 - 1)) lanes_road(&w->lm, tn, now);
-        else for (; reread; reread &= reread - 1) {
-            int l = __builtin_ctz((unsigned)reread);
-            lanes_road_lane(&w->lm, l, tn[l], now);
-        }
         for (int l = 0; l < LANES; l++) {
             Slot *sl = &w->slot[l];
             if (!(w->busy >> l & 1)) continue;
