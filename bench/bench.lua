@@ -223,7 +223,7 @@ if want(4) then
     local a, b = tonumber(out:match("lanes_step_ns%s+(%S+)")), tonumber(out:match("lanes_step_noroad_ns%s+(%S+)"))
     if a and b then
       row("4 batch", "the lanes' RK4 loop alone, ns per step of 4 runs: all / without the roads",
-        fmt("%.0f / %.0f (%.0f ns per right-hand side per lane)", a, b, a / 16))
+        fmt("%.0f / %.0f (%.0f ns per right-hand side per lane, its roads and RK4 sums included)", a, b, a / 16))
     end
   end
   -- 200 runs of one vehicle: 5 classes x 10 speeds x 4 seeds, 500 m

@@ -105,37 +105,51 @@ static double rk4_paper(const Paper *m, double seconds)
 
 /* the RK4 loop of rk4_general with LANES runs of m in the lanes (the
  * lanes' own step, road shared as there); CPU seconds.  roads 0: the roads
- * read once before the loop, not in it (what the roads cost is the
- * difference) */
+ * read before the loop, a cycle of NR steps from t = 2 s (every axle on
+ * the road), and taken from memory in it: what the roads cost is the
+ * difference */
 static double rk4_lanes(const Model *m, double seconds, int roads)
 {
+    enum { NR = 256 };
     LaneModel lm;
     if (lanemodel_init(&lm, m->veh) != 0) return NAN;
     for (int l = 0; l < LANES; l++) lanemodel_set(&lm, l, m);
     static vlane y[NS], k1[NS], yn[NS];
-    static LaneRoad ra, mid, rb;
-    LaneRoad *a = &ra, *b = &rb;
+    static LaneRoad ra, mid, rb, pre[2 * NR];
     double dt = 1e-3, h[LANES], tl[LANES];
     for (int l = 0; l < LANES; l++) h[l] = dt;
     for (int i = 0; i < NS; i++) y[i] = (vlane){ 0 };
+    if (!roads)
+        for (int k = 0; k < NR; k++) {
+            for (int l = 0; l < LANES; l++) tl[l] = (double)(2000 + k) * dt + 0.5 * dt;
+            lanes_road(&lm, tl, &pre[2 * k]);
+            for (int l = 0; l < LANES; l++) tl[l] = (double)(2000 + k + 1) * dt;
+            lanes_road(&lm, tl, &pre[2 * k + 1]);
+        }
     long n = (long)(seconds / dt);
     double t0 = now();
+    LaneRoad *a = &ra, *b = &rb;
+    const LaneRoad *now_r = a, *mid_r = &mid, *end_r = b;
     for (int l = 0; l < LANES; l++) tl[l] = 0.0;
     lanes_road(&lm, tl, a);
-    lanes_road(&lm, tl, &mid);
-    lanes_road(&lm, tl, b);
+    if (!roads) now_r = &pre[2 * NR - 1];
     for (long k = 0; k < n; k++) {
-        double t = (double)k * dt;
         if (roads) {
+            double t = (double)k * dt;
             for (int l = 0; l < LANES; l++) tl[l] = t + 0.5 * dt;
             lanes_road(&lm, tl, &mid);
-            for (int l = 0; l < LANES; l++) tl[l] = t + dt;
+            for (int l = 0; l < LANES; l++) tl[l] = (double)(k + 1) * dt;
             lanes_road(&lm, tl, b);
+            now_r = a; mid_r = &mid; end_r = b;
+        } else {
+            mid_r = &pre[2 * (k % NR)];
+            end_r = &pre[2 * (k % NR) + 1];
         }
-        lanes_rhs(&lm, a, y, k1, NULL, NULL);
-        lanes_rk4(&lm, h, y, k1, &mid, b, yn);
+        lanes_rhs(&lm, now_r, y, k1, NULL, NULL);
+        lanes_rk4(&lm, h, y, k1, mid_r, end_r, yn);
         memcpy(y, yn, sizeof y);
-        LaneRoad *s = a; a = b; b = s;
+        if (roads) { LaneRoad *s = a; a = b; b = s; }
+        else now_r = end_r;
     }
     sink = y[3][0];
     double cpu = now() - t0;

@@ -213,8 +213,9 @@ VMATH_INLINE int rk4_sum(int N, double h6, const double *restrict y, const doubl
 }
 
 /* one classic RK4 step of length h from y with k1 = f(t, y) given;
- * mid and end: the road at t + h/2 and t + h (the two midpoint stages share
- * one road evaluation, and the last stage's is the next step's first).
+ * mid and end: the road at t + h/2 and at the step's end ((k+1) dt for a
+ * full step, whose road is the next step's first; t + (ts - t) for the
+ * partial step to a sample; the two midpoint stages share one road).
  * Non-zero when sim_blown would find a bad coordinate in out.  il: the
  * states interleaved (model_rhs_road_il); the combinations, element by
  * element, are the same in either layout. */

@@ -46,8 +46,7 @@ VMATH_INLINE vlane splat(double x) { return (vlane){ 0 } + x; }
  * a loop over the lanes, which GCC turns into one compare and one blend
  * (AVX2) or and/andnot/or (SSE2), where sel of a compare's mask costs three
  * bit operations after the compare (GCC does not see that a mask of all or
- * no bits is what a blend needs).  vmax_keep_nan: a < b ? b : a, maxpd's
- * own rule (one maxpd), so a NaN a fails the compare and stays a NaN. */
+ * no bits is what a blend needs). */
 VMATH_INLINE vlane sel_gt(vlane a, vlane b, vlane x, vlane y)
 {
     vlane o;
@@ -58,12 +57,6 @@ VMATH_INLINE vlane sel_ne0(vlane a, vlane x, vlane y)
 {
     vlane o;
     for (int l = 0; l < VW; l++) o[l] = a[l] != 0.0 ? x[l] : y[l];
-    return o;
-}
-VMATH_INLINE vlane vmax_keep_nan(vlane a, vlane b)
-{
-    vlane o;
-    for (int l = 0; l < VW; l++) o[l] = a[l] < b[l] ? b[l] : a[l];
     return o;
 }
 

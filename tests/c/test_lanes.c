@@ -579,10 +579,60 @@ TEST(pool_blow_up_in_a_lane_is_sim_runs)
     for (int k = 0; k < 3; k++) road_free(road[k]);
 }
 
-/* the friction's tanh: the bound the manual states, odd, NaN and the limits */
+/* the vector forms the right-hand sides call (vmath.h's tanh_v and
+ * exp_m2_v: the lanes' and the one-run code's), four values at a time, in
+ * the build the CPU runs (AVX2 or SSE2) */
+VMATH_CLONES static void vector_forms(const double *x, const double *a, int n, double *t, double *e)
+{
+    for (int i = 0; i + VW <= n; i += VW) {
+        vstore(t + i, tanh_v(vload(x + i)));
+        vstore(e + i, exp_m2_v(vload(a + i)));
+    }
+}
+
+static int same_bits(double p, double q)
+{
+    if (isnan(p) || isnan(q)) return isnan(p) && isnan(q);   /* a NaN's payload may differ */
+    return memcmp(&p, &q, sizeof p) == 0;
+}
+
+/* the bounds below are measured on the scalar model_tanh and model_exp_m2;
+ * what the simulation calls is the vector forms: they agree to the bit, on
+ * the special values (signed zeros, NaN, infinities, subnormals, the clamp
+ * at 20 and its neighbours, the reduction's boundaries) and random ones */
+TEST(friction_vector_forms_equal_the_scalar_ones)
+{
+    enum { N = 4096 };
+    static double x[N], a[N], t[N], e[N];
+    const double special[] = { 0.0, -0.0, NAN, -NAN, INFINITY, -INFINITY, 20.0, -20.0, 0x1.4000000000001p+4,
+                               0x1.3ffffffffffffp+4, 0x1p-1074, -0x1p-1074, 0x1p-1022, 1e-300, 1e300, -1e300,
+                               0.5 * 0x1.62e42fefa39efp-1, 19.1, 0.35, -0.35 };
+    const int ns = (int)(sizeof special / sizeof special[0]);
+    for (int i = 0; i < N; i++) {
+        if (i < ns) x[i] = special[i];
+        else if (i < 2 * 58 + ns) x[i] = (double)((i - ns) / 2 + 0.5) * 0x1.62e42fefa39efp-2 * (1.0 + ((i - ns) % 2 ? 0x1p-52 : -0x1p-52));
+        else x[i] = (urand() - 0.5) * (i % 3 ? 8.0 : 50.0) * pow(10.0, -(double)(i % 9));
+        /* exp_m2's domain, 0 <= a <= 20 (what tanh_v hands it) */
+        a[i] = fabs(x[i]) > 20.0 ? 20.0 : fabs(x[i]);
+        if (isnan(x[i])) a[i] = x[i];
+    }
+    vector_forms(x, a, N, t, e);
+    int bad_t = 0, bad_e = 0, first_t = -1, first_e = -1;
+    for (int i = 0; i < N; i++) {
+        if (!same_bits(t[i], model_tanh(x[i]))) { bad_t++; if (first_t < 0) first_t = i; }
+        if (!same_bits(e[i], model_exp_m2(a[i]))) { bad_e++; if (first_e < 0) first_e = i; }
+    }
+    CHECK(bad_t == 0, "tanh_v differs from model_tanh at %d of %d points (first x = %.17g: %.17g against %.17g)", bad_t,
+          N, first_t < 0 ? 0.0 : x[first_t], first_t < 0 ? 0.0 : t[first_t], first_t < 0 ? 0.0 : model_tanh(x[first_t]));
+    CHECK(bad_e == 0, "exp_m2_v differs from model_exp_m2 at %d of %d points (first a = %.17g)", bad_e, N,
+          first_e < 0 ? 0.0 : a[first_e]);
+    CHECK(signbit(t[1]) && t[1] == 0.0 && !signbit(t[0]), "tanh_v(-0) = %g, tanh_v(+0) = %g", t[1], t[0]);
+}
+
 /* the tanh's exponential on its whole range, e^-2a for 0 <= a <= 20:
  * within 3.9e-16 relative (vrsh-model(7)); the points include both sides
- * of every reduction boundary, -2a = (k + 1/2) ln 2, where |r| is largest */
+ * of every reduction boundary, -2a = -(j + 1/2) ln 2 for j = 0 .. 57,
+ * where |r| is largest */
 TEST(friction_exp_within_its_bound)
 {
     volatile long double one = 1.0L, tiny = LDBL_EPSILON;
@@ -592,7 +642,7 @@ TEST(friction_exp_within_its_bound)
     double wa = 0;
     for (long i = 0; i <= 400000; i++) {
         double a = 20.0 * (double)i / 4e5;
-        if (i % 4 == 1) a = (double)(i % 57 + 0.5) * 0x1.62e42fefa39efp-2 * (1.0 + (double)(i % 7 - 3) * 0x1p-52);
+        if (i % 4 == 1) a = (double)(i % 58 + 0.5) * 0x1.62e42fefa39efp-2 * (1.0 + (double)(i % 7 - 3) * 0x1p-52);
         if (i % 4 == 3) a = 1e-12 * pow(1e12, (double)i / 4e5);
         long double want = extended ? expl(-2.0L * (long double)a) : (long double)exp(-2.0 * a);
         long double e = fabsl((long double)model_exp_m2(a) - want) / want;
@@ -603,6 +653,7 @@ TEST(friction_exp_within_its_bound)
     CHECK(isnan(model_exp_m2(NAN)), "NaN: %g", model_exp_m2(NAN));
 }
 
+/* the friction's tanh: the bound the manual states, odd, NaN and the limits */
 TEST(friction_tanh_within_its_bound)
 {
     long double worst = 0, worst_rel = 0;
@@ -639,6 +690,7 @@ int main(void)
     RUN(pool_gives_every_job_sim_runs_result_bit_for_bit);
     RUN(pool_reports_the_lowest_failing_job);
     RUN(pool_blow_up_in_a_lane_is_sim_runs);
+    RUN(friction_vector_forms_equal_the_scalar_ones);
     RUN(friction_exp_within_its_bound);
     RUN(friction_tanh_within_its_bound);
     RUN(interleaved_rhs_equals_plain_bit_for_bit);
