@@ -72,6 +72,11 @@ start_long() {
 check() {  # NAME REGEX [SECONDS]
     if wait_for "$2" "${3:-5}"; then pass "$1"; else fail "$1" "no line matching /$2/"; fi
 }
+# check_new NAME REGEX N [SECONDS]: a line matching beyond the N there were
+# (an earlier "interrupted" on the screen must not pass for the next one)
+check_new() {
+    if wait_count "$2" $(($3 + 1)) "${4:-5}"; then pass "$1"; else fail "$1" "no new line matching /$2/"; fi
+}
 
 start() {
     [ -n "$T" ] && $T kill-server 2>/dev/null
@@ -239,14 +244,16 @@ check "the session goes on after Ctrl-D at '>>'" '^5556$'
 # Ctrl-C while a Lua loop runs
 sleep 1.1
 start_long 'n = 0 while true do n = n + 1 end'
+nint=$(count '^interrupted$')
 keys C-c
-check "Ctrl-C stops a running loop with 'interrupted'" '^interrupted$'
+check_new "Ctrl-C stops a running loop with 'interrupted'" '^interrupted$' "$nint"
 type_line 'n > 1000, type(sq)'
 check "variables are intact after the interrupt" '^true +"function"$'
 sleep 1.1
 start_long 'ok, e = pcall(function() while true do end end)'
+nint=$(count '^interrupted$')
 keys C-c
-check "the interrupt is not swallowed by pcall in the running code" "^interrupted$"
+check_new "the interrupt is not swallowed by pcall in the running code" "^interrupted$" "$nint"
 type_line 'ok == nil'
 check "the assignment after the loop did not happen" '^true$'
 
@@ -270,8 +277,9 @@ keys C-u
 if "$VRSH" -q -e 'simulate(truck.new(), road.flat{length = 200}, {speed = 10, record = false})' >/dev/null 2>&1; then
     sleep 1.1
     start_long 'r2 = simulate(truck.new(), road.flat{length = 2e5}, {speed = 10, record = false})'
+    nint=$(count '^(stdin:1: )?(simulate: )?interrupted')
     keys C-c
-    if wait_for '^(stdin:1: )?(simulate: )?interrupted' 20; then pass "Ctrl-C stops a simulation in C"
+    if wait_count '^(stdin:1: )?(simulate: )?interrupted' $((nint + 1)) 20; then pass "Ctrl-C stops a simulation in C"
     else fail "Ctrl-C stops a simulation in C" "no 'interrupted' (or the simulation ended first)"; fi
     type_line 'r2 == nil, type(sq)'
     check "after the interrupted simulation the session and its variables are intact" '^true +"function"$'
@@ -309,8 +317,9 @@ fi
 # "interrupted" follows on the next line (no blank line, no traceback)
 start_long 'rows = sweep.run{speeds = {40, 50, 60, 70}, seeds = 2, road = {length = 20000}}'
 wait_for '^sweep \[' 5
+nint=$(count '^interrupted$')
 keys C-c
-if wait_for '^interrupted$' 10 && screen | grep -B1 '^interrupted$' | tail -n 2 | head -n 1 | grep -q '^sweep \[.*\^C$'; then
+if wait_count '^interrupted$' $((nint + 1)) 10 && screen | grep -B1 '^interrupted$' | tail -n 2 | head -n 1 | grep -q '^sweep \[.*\^C$'; then
     pass "a sweep interrupted: its bar, then 'interrupted' on the next line"
 else fail "a sweep interrupted: its bar, then 'interrupted' on the next line" "other form"; fi
 if screen | grep -q "lua/sweep.lua"; then fail "no traceback into lua/sweep.lua" "shown"; else pass "no traceback into lua/sweep.lua"; fi
