@@ -64,8 +64,9 @@ vrsh: $(LUA_OBJ) $(CORE_OBJ) $(B)/embedded.o
 $(B)/%.o: src/%.c $(wildcard src/*.h) | $(B)/.dir $(NEED_PKGS)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
-# lanes.c, model.c, model_road.c, sim.c and test_lanes.c pass vectors between inlined static helpers; GCC
-# notes that the ABI of such calls changed in GCC 4.6, which no call here crosses
+# lanes.c, model.c, model_road.c, sim.c and test_lanes.c pass vectors between
+# inlined static helpers; GCC notes that the ABI of such calls changed in GCC
+# 4.6, which no call here crosses
 $(B)/lanes.o $(B)/model.o $(B)/model_road.o $(B)/sim.o $(B)/tests/test_lanes: ALL_CFLAGS += -Wno-psabi
 
 need-packages:

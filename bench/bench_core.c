@@ -298,20 +298,16 @@ int main(void)
      * each, the fastest of each: how a change to lanes.c is judged (two
      * builds, each run a few times in turn).  Anything else: every figure. */
     const char *only = getenv("BENCH_CORE_ONLY");
-    if (only && !strcmp(only, "lanes")) {
-        double best[2] = { INFINITY, INFINITY }, sim = 20.0;
-        for (int rep = 0; rep < 20; rep++) best[rep & 1] = fmin(best[rep & 1], rk4_lanes(&m, sim, rep & 1));
-        printf("lanes_step_ns %.1f\nlanes_step_noroad_ns %.1f\n", best[1] / (sim / 1e-3) * 1e9,
-               best[0] / (sim / 1e-3) * 1e9);
-        road_free(r);
-        vehicle_unref(veh);
-        return 0;
-    }
-    if (only && (!strcmp(only, "targets") || !strcmp(only, "old") || !strcmp(only, "old1"))) {
+    if (only && (!strcmp(only, "targets") || !strcmp(only, "old") || !strcmp(only, "old1") || !strcmp(only, "lanes"))) {
         int st = 0;
         if (!strcmp(only, "targets")) st = targets(veh, &old);
         else if (!strcmp(only, "old1")) printf("paper_rk4_x_realtime %.0f\n", 1000.0 / rk4_paper(&old, 1000.0));
-        else {
+        else if (!strcmp(only, "lanes")) {
+            double best[2] = { INFINITY, INFINITY }, sim = 20.0;
+            for (int rep = 0; rep < 20; rep++) best[rep & 1] = fmin(best[rep & 1], rk4_lanes(&m, sim, rep & 1));
+            printf("lanes_step_ns %.1f\nlanes_step_noroad_ns %.1f\n", best[1] / (sim / 1e-3) * 1e9,
+                   best[0] / (sim / 1e-3) * 1e9);
+        } else {
             double best = 0.0, sim = 20.0;
             for (int rep = 0; rep < 3; rep++) best = fmax(best, sim / rk4_paper(&old, sim));
             printf("paper_rk4_x_realtime %.0f\n", best);

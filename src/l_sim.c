@@ -317,8 +317,6 @@ void vrsh_sim_minima(lua_State *L, int optidx, int residx, const Vehicle *v, Sim
     o->on_sample_y = 0;
 }
 
-/* after the run of a result with option 'minima': 0, or -1 when a block
- * minimum could not be stored (out of memory) */
 /* option 'minima''s values in bytes (the cluster exchange): whole, the
  * number of blocks, the out-of-memory flag, the blocks; 0 bytes without
  * the option.  buf NULL: the length only */
@@ -356,6 +354,8 @@ int vrsh_sim_minima_unpack(SimResult *res, const void *buf, size_t len)
     return 0;
 }
 
+/* after the run of a result with option 'minima': 0, or -1 when a block
+ * minimum could not be stored (out of memory) */
 int vrsh_sim_minima_failed(const SimResult *res)
 {
     const LResult *u = (const LResult *)res;

@@ -83,10 +83,10 @@ void lanes_rhs(const LaneModel *lm, const LaneRoad *in, const vlane *restrict y,
                vlane *restrict FT, vlane *restrict D);
 
 /* One classic RK4 step of length h[l] in every lane, as sim.c's one-run
- * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at t
- * + h/2 and at the step's end, (k+1) dt; out must not overlap y or k1.  Returns sim_blown of the
- * new state: bit l set when a coordinate of lane l is past SIM_BLOWUP or not
- * finite. */
+ * step: h[LANES] the steps, k1 = f(t, y) given, mid and end the roads at
+ * t + h/2 and at the step's end, (k+1) dt; out must not overlap y or k1.
+ * Returns sim_blown of the new state: bit l set when a coordinate of lane l
+ * is past SIM_BLOWUP or not finite. */
 int lanes_rk4(const LaneModel *lm, const double *h, const vlane *y, const vlane *k1, const LaneRoad *mid,
                const LaneRoad *end, vlane *out);
 

@@ -23,16 +23,15 @@ void model_init(Model *m, const Vehicle *veh, const Road *r, double v)
 
 /* e^-2a for 0 <= a <= 20 (what tanh_fast needs) to about 1 ulp, inline:
  * y = -2a = k ln2 + r with |r| <= ln2/2 (Cody-Waite: ln2 split so k ln2_hi is
- * exact), e^r by a polynomial of degree 11 (vmath.h's EXPN_C*: the Taylor
+ * exact), e^r by a polynomial of degree 11 (vmath.h's EXPN_*: the Taylor
  * series economised, within 3.1e-18 of e^r before rounding; e^y is within
  * 3.9e-16 relative), evaluated in Estrin's scheme for a short dependency
- * chain, times 2^k built from its bits: k is read from the bits of the shifted sum, with no
- * conversion to an integer, so a NaN flows through to the result.  Five
- * times cheaper than a call to the C library's exp. */
+ * chain, times 2^k built from its bits: k is read from the bits of the
+ * shifted sum, with no conversion to an integer, so a NaN flows through to
+ * the result.  Five times cheaper than a call to the C library's exp. */
 static inline double exp_m2(double a)
 {
-    const double inv_ln2 = 1.4426950408889634, ln2_hi = 0x1.62e42fee00000p-1, ln2_lo = 0x1.a39ef35793c76p-33;
-    const double shift = 0x1.8p52;                 /* adding it rounds to an integer */
+    const double inv_ln2 = EXPN_INV_LN2, ln2_hi = EXPN_LN2_HI, ln2_lo = EXPN_LN2_LO, shift = EXPN_SHIFT;
     union { double d; unsigned long long u; } ks, two;
     /* k in the low bits of the mantissa: a (-2 / ln2) is y / ln2 to the bit
      * (scaling by 2 is exact), so y = -2a is not on the path to k */

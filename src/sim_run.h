@@ -55,7 +55,7 @@ int sim_end(SimRun *s, int st);
  * t, with k1 = f(t, y) and its tyre forces FT and compressions D,
  * sim_rk4_samples takes the samples in [t, t + dt) (1 when past the last
  * sample: the run is over); after the caller has stepped y to
- * sim_rk4_next_t, sim_rk4_stepped checks the new state and polls. */
+ * sim_rk4_next_t, sim_rk4_stepped_to checks the new state and polls. */
 void sim_rk4_start(SimRun *s, double *y);
 int sim_rk4_samples(SimRun *s, const double *y, const double *k1, const double *FT, const double *D,
                     int *over);
@@ -126,9 +126,9 @@ int sim_blown(const double *y, size_t n);
  * run with a blow-up; every SIM_POLL_EVERY steps Ctrl-C, and the progress
  * callback */
 int sim_stepped(SimRun *s, long steps, double t, const double *y);
-/* y NULL: the caller has checked that every coordinate is finite and within
- * the blow-up limit.  sim_rk4_stepped_to: the same, tn being
- * sim_rk4_next_t(s) as the caller has it already (sim_pool.c's lanes) */
+/* sim_rk4_stepped_to: the step to tn = sim_rk4_next_t(s), which the caller
+ * has already (its last stage's time); y NULL: the caller has checked that
+ * every coordinate is finite and within the blow-up limit */
 static inline int sim_rk4_stepped_to(SimRun *s, double tn, const double *y)
 {
     s->t = tn;
@@ -140,6 +140,5 @@ static inline int sim_rk4_stepped_to(SimRun *s, double tn, const double *y)
     if (!y && !poll) return SIM_OK;   /* nothing to check, nothing to poll */
     return sim_stepped(s, s->k, s->t, y);
 }
-static inline int sim_rk4_stepped(SimRun *s, const double *y) { return sim_rk4_stepped_to(s, sim_rk4_next_t(s), y); }
 
 #endif

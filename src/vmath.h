@@ -77,6 +77,12 @@ VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
  * double.  Two terms fewer than the Taylor series to r^13 at the same
  * accuracy: e^-2a within 3.9e-16 relative on 0 <= a <= 20, as before
  * (tests/c/test_lanes.c). */
+/* the reduction y = k ln2 + r: 1/ln2, ln2 in two parts (k ln2_hi exact for
+ * |k| < 2^11), and the shift whose addition rounds to an integer */
+#define EXPN_INV_LN2 1.4426950408889634
+#define EXPN_LN2_HI 0x1.62e42fee00000p-1
+#define EXPN_LN2_LO 0x1.a39ef35793c76p-33
+#define EXPN_SHIFT 0x1.8p52
 #define EXPN_C2 0x1.0000000000011p-1
 #define EXPN_C3 0x1.5555555555562p-3
 #define EXPN_C4 0x1.555555554f0bdp-5
@@ -95,7 +101,7 @@ VMATH_INLINE void vstore(double *p, vlane x) { memcpy(p, &x, sizeof x); }
 VMATH_INLINE const vlane *tanh_consts(void)
 {
     static const vlane C[] = {
-        VMATH_4(-2.0 * 1.4426950408889634), VMATH_4(0x1.8p52), VMATH_4(0x1.62e42fee00000p-1), VMATH_4(0x1.a39ef35793c76p-33),
+        VMATH_4(-2.0 * EXPN_INV_LN2), VMATH_4(EXPN_SHIFT), VMATH_4(EXPN_LN2_HI), VMATH_4(EXPN_LN2_LO),
         VMATH_4(1.0), VMATH_4(EXPN_C2), VMATH_4(EXPN_C3), VMATH_4(EXPN_C4), VMATH_4(EXPN_C5),
         VMATH_4(EXPN_C6), VMATH_4(EXPN_C7), VMATH_4(EXPN_C8), VMATH_4(EXPN_C9),
         VMATH_4(EXPN_C10), VMATH_4(EXPN_C11),

@@ -610,7 +610,8 @@ TEST(friction_vector_forms_equal_the_scalar_ones)
     const int ns = (int)(sizeof special / sizeof special[0]);
     for (int i = 0; i < N; i++) {
         if (i < ns) x[i] = special[i];
-        else if (i < 2 * 58 + ns) x[i] = (double)((i - ns) / 2 + 0.5) * 0x1.62e42fefa39efp-2 * (1.0 + ((i - ns) % 2 ? 0x1p-52 : -0x1p-52));
+        else if (i < 2 * 58 + ns)   /* both sides of (j + 1/2) ln2 / 2, j = 0 .. 57 */
+            x[i] = (double)((i - ns) / 2 + 0.5) * 0x1.62e42fefa39efp-2 * (1.0 + ((i - ns) % 2 ? 0x1p-52 : -0x1p-52));
         else x[i] = (urand() - 0.5) * (i % 3 ? 8.0 : 50.0) * pow(10.0, -(double)(i % 9));
         /* exp_m2's domain, 0 <= a <= 20 (what tanh_v hands it) */
         a[i] = fabs(x[i]) > 20.0 ? 20.0 : fabs(x[i]);
